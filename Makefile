@@ -1,0 +1,57 @@
+# The course's commands. Every target creates .venv and installs the locked environment
+# (requirements.txt) plus ilcourse (editable) the first time, then reuses it.
+#   make book       build the HTML book from the notebooks' stored outputs
+#   make test       lint, unit tests, strict nbval over every chapter, strict book build
+#   make notebooks  re-execute every chapter in place (outputs and widget state stored)
+#   make lab        open JupyterLab on the course with the course's kernel
+#   make bench      print each notebook's execution time
+
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(CURDIR)/$(VENV)/bin
+STAMP  := $(VENV)/.installed
+# Put the venv first on PATH so that Jupyter's "python3" kernel is the course's Python.
+export PATH := $(BIN):$(PATH)
+export MPLBACKEND := Agg
+export PYDEVD_DISABLE_FILE_VALIDATION := 1
+
+NOTEBOOKS := $(wildcard chapters/*.ipynb)
+
+.PHONY: book test notebooks lab bench lock clean
+
+$(STAMP): requirements.txt pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade "pip>=24"
+	$(BIN)/python -m pip install --quiet -r requirements.txt
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	touch $@
+
+book: $(STAMP)
+	$(BIN)/jupyter-book build . --quiet
+	@echo "Book: $(CURDIR)/_build/html/index.html"
+
+test: $(STAMP)
+	$(BIN)/ruff check .
+	rm -rf _build
+	$(BIN)/jupyter-book build . -W -n --keep-going --quiet
+	$(BIN)/python -m pytest tests chapters --nbval --nbval-current-env --nbval-cell-timeout=600 -p no:cacheprovider
+
+notebooks: $(STAMP)
+	$(BIN)/jupyter nbconvert --to notebook --execute --inplace \
+	  --ExecutePreprocessor.timeout=600 --ExecutePreprocessor.store_widget_state=True $(NOTEBOOKS)
+
+lab: $(STAMP)
+	$(BIN)/jupyter lab --notebook-dir=$(CURDIR) chapters/
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/notebook_times.py
+
+# Re-resolve the lock from requirements.in (needs the package index).
+lock:
+	rm -rf .lockenv && $(PYTHON) -m venv .lockenv
+	.lockenv/bin/pip install --quiet -r requirements.in
+	{ sed -n '1,3p' requirements.txt; .lockenv/bin/pip freeze | sed 's/^torch==\(.*\)+cpu/torch==\1/'; } > requirements.lock.tmp
+	mv requirements.lock.tmp requirements.txt && rm -rf .lockenv
+
+clean:
+	rm -rf _build

@@ -1,0 +1,5 @@
+# Only chapters that exist are listed.
+format: jb-book
+root: intro
+chapters:
+  - file: chapters/00_learning_from_demonstrations

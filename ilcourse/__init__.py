@@ -1,0 +1,45 @@
+"""ilcourse: the code of an executable course on imitation learning.
+
+Every algorithm of the course is implemented once, here; the chapters in ``chapters/``
+import it, show its source and run it. ``import ilcourse`` stays light (numpy and scipy):
+PyTorch, Gymnasium and cvxpy are imported only by the modules that need them.
+"""
+
+from .data import Demonstrations, Trajectory, empirical_feature_expectations, rollout
+from .envs import ACTION_NAMES, GridWorld
+from .experts import optimal_expert
+from .policies import FunctionPolicy, Policy, TabularPolicy, as_policy, as_policy_matrix, mix_with_uniform
+from .tabular import (
+    PlanningResult,
+    TabularMDP,
+    bellman_residual,
+    policy_evaluation,
+    policy_return,
+    state_distributions,
+    value_iteration,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "ACTION_NAMES",
+    "Demonstrations",
+    "FunctionPolicy",
+    "GridWorld",
+    "PlanningResult",
+    "Policy",
+    "TabularMDP",
+    "TabularPolicy",
+    "Trajectory",
+    "as_policy",
+    "as_policy_matrix",
+    "bellman_residual",
+    "empirical_feature_expectations",
+    "mix_with_uniform",
+    "optimal_expert",
+    "policy_evaluation",
+    "policy_return",
+    "rollout",
+    "state_distributions",
+    "value_iteration",
+]

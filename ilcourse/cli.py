@@ -1,0 +1,88 @@
+"""Command line of the course.
+
+``python -m ilcourse reproduce --list``
+    list the named experiments with a one-line description;
+``python -m ilcourse reproduce NAME [--seed N] [--json FILE]``
+    run one, print its results as tables, and optionally write them to FILE as JSON.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from . import experiments
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m ilcourse", description="The imitation-learning course's command line.")
+    commands = parser.add_subparsers(dest="command", required=True)
+    rep = commands.add_parser("reproduce", help="run a named experiment (the source of every published number)")
+    rep.add_argument("name", nargs="?", help="experiment name (see --list)")
+    rep.add_argument("--list", action="store_true", help="list the experiments")
+    rep.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    rep.add_argument("--json", metavar="FILE", help="also write the results to FILE as JSON")
+    args = parser.parse_args(argv)
+    return _reproduce(args, parser)
+
+
+def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    registry = experiments.registry()
+    if args.list:
+        width = max(map(len, registry))
+        for exp in registry.values():
+            print(f"{exp.name:<{width}}  ch. {exp.chapter}  {exp.description}")
+        return 0
+    if args.name is None:
+        parser.error("reproduce needs an experiment NAME or --list")
+    if args.name not in registry:
+        print(f"error: no experiment named {args.name!r}; run 'python -m ilcourse reproduce --list'", file=sys.stderr)
+        return 2
+    results = experiments.run(args.name, seed=args.seed)
+    print(f"# {args.name} (seed {args.seed}): {registry[args.name].description}\n")
+    print(format_results(results))
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(results, f, indent=2)
+        print(f"\nwrote {args.json}")
+    return 0
+
+
+def format_results(results: dict[str, Any]) -> str:
+    """Render scalars as ``key: value`` lines and lists of flat dicts as aligned tables; long arrays are summarised."""
+    lines: list[str] = []
+    for key, value in results.items():
+        if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+            lines += ["", f"{key}:", _table(value)]
+        elif isinstance(value, list | dict):
+            lines.append(f"{key}: ({_describe(value)}; see --json)")
+        elif isinstance(value, str) and "\n" in value:
+            lines += [f"{key}:", *("    " + line for line in value.splitlines())]
+        else:
+            lines.append(f"{key}: {_fmt(value)}")
+    return "\n".join(lines).strip("\n")
+
+
+def _table(rows: list[dict[str, Any]]) -> str:
+    headers = list(rows[0])
+    cells = [[_fmt(row.get(h)) for h in headers] for row in rows]
+    widths = [max(len(h), *(len(c[i]) for c in cells)) for i, h in enumerate(headers)]
+    out = ["  ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True))]
+    out.append("  ".join("-" * w for w in widths))
+    numeric = [all(isinstance(row.get(h), int | float) for row in rows) for h in headers]
+    out += ["  ".join(c.rjust(w) if num else c.ljust(w) for c, w, num in zip(cell, widths, numeric, strict=True)) for cell in cells]
+    return "\n".join(out)
+
+
+def _fmt(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    if isinstance(value, list | dict):
+        return _describe(value)
+    return str(value)
+
+
+def _describe(value: list | dict) -> str:
+    return f"{len(value)} entries" if isinstance(value, dict) else f"list of {len(value)}"

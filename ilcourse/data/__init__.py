@@ -1,0 +1,7 @@
+"""Trajectories, demonstration datasets, rollouts and feature expectations."""
+
+from .features import empirical_feature_expectations
+from .rollout import rollout
+from .trajectory import Demonstrations, Trajectory
+
+__all__ = ["Demonstrations", "Trajectory", "empirical_feature_expectations", "rollout"]

@@ -1,0 +1,42 @@
+"""What the notebooks show besides figures: the package's own source and small tables.
+
+The chapters never paste a second copy of an algorithm into a cell; they call
+:func:`show_source` on the function the package runs, so the text and the code cannot
+drift apart. IPython is imported when first needed.
+"""
+
+from __future__ import annotations
+
+import inspect
+from collections.abc import Sequence
+from typing import Any
+
+
+def show_source(obj: Any):
+    """The source code of ``obj`` (function, class or module) as a highlighted Markdown code block."""
+    from IPython.display import Markdown
+
+    module = inspect.getmodule(obj)
+    name = f"{module.__name__}.{obj.__qualname__}" if hasattr(obj, "__qualname__") else module.__name__
+    return Markdown(f"Source of `{name}`:\n\n```python\n{inspect.getsource(obj).rstrip()}\n```")
+
+
+def markdown_table(rows: Sequence[dict[str, Any]], columns: dict[str, str] | None = None, digits: int = 3):
+    """A list of flat dicts as a Markdown table (floats rounded to ``digits`` significant places).
+
+    Parameters
+    ----------
+    rows : list of dict
+    columns : dict, optional
+        Keys to show, mapped to their column titles (default: every key of the first row).
+    """
+    from IPython.display import Markdown
+
+    columns = columns or {k: k for k in rows[0]}
+
+    def fmt(v: Any) -> str:
+        return f"{v:.{digits}g}" if isinstance(v, float) else str(v)
+
+    lines = ["| " + " | ".join(columns.values()) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(fmt(row[k]) for k in columns) + " |" for row in rows]
+    return Markdown("\n".join(lines))

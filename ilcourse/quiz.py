@@ -1,0 +1,220 @@
+"""Self-check quizzes: one YAML file per chapter in ``quizzes/``, shown with jupyterquiz.
+
+A quiz file looks like this (math in ``$...$`` is typeset by MathJax)::
+
+    chapter: 0
+    title: Learning from demonstrations
+    questions:
+      - id: core-challenge            # unique within the file
+        type: single                  # single | multiple | numeric
+        question: What is the core challenge ...?
+        choices:                      # single and multiple
+          - text: The learner visits states the expert never showed.
+            correct: true
+            feedback: Right: ...
+          - text: ...
+            correct: false
+            feedback: Not quite: ...
+        explanation: Optional; shown with the feedback of every correct answer.
+      - id: discount
+        type: numeric
+        question: What is $\\gamma^2$ for $\\gamma = 0.9$?
+        answer: 0.81
+        tolerance: 0.005
+        feedback_correct: Yes.
+        feedback_wrong: Square it.
+
+A *single* question has exactly one correct choice, a *multiple* one at least one; every
+choice carries feedback. :func:`load_quiz` validates a file and raises
+:class:`QuizFormatError` naming the file, the question and the field at fault.
+:func:`show_quiz` renders the quiz as HTML and JavaScript (jupyterquiz), which answers
+with immediate feedback in a live kernel and in the static book alike, with no network:
+the questions are embedded in the page.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+QUIZ_DIR = Path(__file__).resolve().parent.parent / "quizzes"
+TYPES = ("single", "multiple", "numeric")
+
+
+class QuizFormatError(ValueError):
+    """A quiz file that does not follow the format of :mod:`ilcourse.quiz`."""
+
+
+@dataclass(frozen=True)
+class Choice:
+    text: str
+    correct: bool
+    feedback: str
+
+
+@dataclass(frozen=True)
+class Question:
+    id: str
+    type: str
+    question: str
+    choices: tuple[Choice, ...] = ()
+    answer: float | None = None
+    tolerance: float = 0.0
+    feedback_correct: str = "Correct."
+    feedback_wrong: str = "Not quite: try again."
+    explanation: str = ""
+
+
+@dataclass(frozen=True)
+class Quiz:
+    chapter: int
+    title: str
+    questions: tuple[Question, ...]
+    source: Path
+
+
+def quiz_path(chapter: int) -> Path:
+    """The quiz file of ``chapter`` (``quizzes/NN_*.yaml``)."""
+    matches = sorted(QUIZ_DIR.glob(f"{int(chapter):02d}_*.yaml"))
+    if len(matches) != 1:
+        raise FileNotFoundError(f"expected one quiz file quizzes/{int(chapter):02d}_*.yaml, found {len(matches)}")
+    return matches[0]
+
+
+def load_quiz(path: str | Path) -> Quiz:
+    """Read and validate a quiz file.
+
+    Raises
+    ------
+    QuizFormatError
+        With the file name, the question (by id or position) and the field that is wrong.
+    """
+    import yaml
+
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except yaml.YAMLError as err:
+        raise QuizFormatError(f"{path.name}: not valid YAML ({err})") from err
+    where = path.name
+    if not isinstance(data, dict):
+        raise QuizFormatError(f"{where}: the file must be a mapping with keys chapter, title, questions")
+    chapter = _field(data, "chapter", int, where)
+    title = _field(data, "title", str, where)
+    raw = _field(data, "questions", list, where)
+    if not raw:
+        raise QuizFormatError(f"{where}: 'questions' is empty")
+    questions = tuple(_question(q, f"{where}, question {i + 1}") for i, q in enumerate(raw))
+    ids = [q.id for q in questions]
+    dup = {i for i in ids if ids.count(i) > 1}
+    if dup:
+        raise QuizFormatError(f"{where}: question ids must be unique; repeated: {sorted(dup)}")
+    return Quiz(chapter, title, questions, path)
+
+
+def _question(q: Any, where: str) -> Question:
+    if not isinstance(q, dict):
+        raise QuizFormatError(f"{where}: a question must be a mapping")
+    qid = _field(q, "id", str, where)
+    where = f"{where} ({qid!r})"
+    qtype = _field(q, "type", str, where)
+    if qtype not in TYPES:
+        raise QuizFormatError(f"{where}: field 'type' must be one of {TYPES}, got {qtype!r}")
+    text = _field(q, "question", str, where)
+    explanation = _field(q, "explanation", str, where, required=False) or ""
+    known = {"id", "type", "question", "explanation"} | ({"answer", "tolerance", "feedback_correct", "feedback_wrong"} if qtype == "numeric" else {"choices"})
+    extra = set(q) - known
+    if extra:
+        raise QuizFormatError(f"{where}: unknown field(s) {sorted(extra)} for a {qtype} question")
+    if qtype == "numeric":
+        answer = _field(q, "answer", (int, float), where)
+        tol = _field(q, "tolerance", (int, float), where)
+        if tol < 0:
+            raise QuizFormatError(f"{where}: field 'tolerance' must be non-negative")
+        return Question(
+            qid, qtype, text, answer=float(answer), tolerance=float(tol),
+            feedback_correct=_field(q, "feedback_correct", str, where),
+            feedback_wrong=_field(q, "feedback_wrong", str, where), explanation=explanation,
+        )
+    raw = _field(q, "choices", list, where)
+    if len(raw) < 2:
+        raise QuizFormatError(f"{where}: field 'choices' needs at least two choices")
+    choices = tuple(_choice(c, f"{where}, choice {j + 1}") for j, c in enumerate(raw))
+    n_correct = sum(c.correct for c in choices)
+    if qtype == "single" and n_correct != 1:
+        raise QuizFormatError(f"{where}: a single-choice question needs exactly one correct choice, has {n_correct}")
+    if qtype == "multiple" and n_correct < 1:
+        raise QuizFormatError(f"{where}: a multiple-choice question needs at least one correct choice")
+    return Question(qid, qtype, text, choices=choices, explanation=explanation)
+
+
+def _choice(c: Any, where: str) -> Choice:
+    if not isinstance(c, dict):
+        raise QuizFormatError(f"{where}: a choice must be a mapping with text, correct, feedback")
+    extra = set(c) - {"text", "correct", "feedback"}
+    if extra:
+        raise QuizFormatError(f"{where}: unknown field(s) {sorted(extra)}")
+    return Choice(_field(c, "text", str, where), _field(c, "correct", bool, where), _field(c, "feedback", str, where))
+
+
+def _field(d: dict, name: str, kind, where: str, required: bool = True):
+    if name not in d or d[name] is None:
+        if required:
+            raise QuizFormatError(f"{where}: missing field {name!r}")
+        return None
+    value = d[name]
+    bad_bool = kind is not bool and isinstance(value, bool)  # YAML's yes/no must not pass as a number
+    if bad_bool or not isinstance(value, kind):
+        names = " or ".join(k.__name__ for k in kind) if isinstance(kind, tuple) else kind.__name__
+        raise QuizFormatError(f"{where}: field {name!r} must be {names}, got {type(value).__name__}")
+    if isinstance(value, str) and not value.strip():
+        raise QuizFormatError(f"{where}: field {name!r} is empty")
+    return value
+
+
+def to_jupyterquiz(quiz: Quiz) -> list[dict]:
+    """The quiz in jupyterquiz's JSON question format."""
+    out = []
+    for q in quiz.questions:
+        extra = f" {q.explanation}" if q.explanation else ""
+        if q.type == "numeric":
+            lo, hi = q.answer - q.tolerance, q.answer + q.tolerance
+            answers = [
+                {"type": "range", "range": [lo, hi + 1e-12], "correct": True, "feedback": q.feedback_correct + extra},
+                {"type": "default", "feedback": q.feedback_wrong},
+            ]
+            out.append({"question": q.question, "type": "numeric", "answers": answers})
+        else:
+            answers = [{"answer": c.text, "correct": c.correct, "feedback": c.feedback + (extra if c.correct else "")} for c in q.choices]
+            out.append({"question": q.question, "type": "multiple_choice" if q.type == "single" else "many_choice", "answers": answers})
+    return out
+
+
+def show_quiz(chapter: int) -> None:
+    """Display the quiz of ``chapter`` in the notebook (live kernel and static book alike).
+
+    jupyterquiz names its container with Python's global random generator; we draw that
+    name from a generator seeded by the chapter, so the stored output is the same on every
+    run (strict nbval can compare it), and restore the global state afterwards.
+    """
+    from jupyterquiz import display_quiz
+
+    quiz = load_quiz(quiz_path(chapter))
+    state = random.getstate()
+    random.seed(f"ilcourse-quiz-{quiz.chapter}")
+    try:
+        display_quiz(to_jupyterquiz(quiz), shuffle_answers=False, colors=QUIZ_COLORS)
+    finally:
+        random.setstate(state)
+
+
+# Colours of the quiz boxes: the course palette (Okabe–Ito, see ilcourse.plotting) on white text.
+QUIZ_COLORS = {
+    "--jq-multiple-choice-bg": "#1f4e79",
+    "--jq-many-choice-bg": "#7a3b00",
+    "--jq-numeric-bg": "#1f4e79",
+    "--jq-correct-color": "#009E73",
+    "--jq-incorrect-color": "#D55E00",
+}

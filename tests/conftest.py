@@ -1,0 +1,26 @@
+"""Shared fixtures: small MDPs with known structure."""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from ilcourse import TabularMDP
+
+
+def random_mdp(n_states: int, n_actions: int, seed: int, gamma: float = 0.9, horizon=None, sparse: bool = False, k: int | None = None) -> TabularMDP:
+    """A random MDP; with ``k`` each (s, a) has at most k successors."""
+    rng = np.random.default_rng(seed)
+    T = rng.random((n_states, n_actions, n_states))
+    if k is not None:
+        cutoff = np.sort(T, axis=2)[:, :, -k][:, :, None]
+        T = np.where(T >= cutoff, T, 0.0)
+    T /= T.sum(axis=2, keepdims=True)
+    R = rng.normal(size=(n_states, n_actions))
+    p0 = rng.dirichlet(np.ones(n_states))
+    T_in = sp.csr_matrix(T.reshape(n_states * n_actions, n_states)) if sparse else T
+    return TabularMDP(T_in, R, gamma=gamma, p0=p0, horizon=horizon)
+
+
+@pytest.fixture
+def small_mdp():
+    return random_mdp(5, 3, seed=1)

@@ -1,0 +1,84 @@
+"""The claims of the chapters, checked against their named experiments."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from ilcourse import experiments
+from ilcourse.cli import main
+
+
+@pytest.fixture(scope="module")
+def gaming():
+    return experiments.run("reward-gaming")
+
+
+@pytest.fixture(scope="module")
+def shift():
+    return experiments.run("distribution-shift", seed=0)
+
+
+def test_registry_lists_chapter_zero_experiments():
+    reg = experiments.registry()
+    assert {"reward-gaming", "distribution-shift"} <= set(reg)
+    assert all(e.description for e in reg.values())
+    with pytest.raises(KeyError, match="no experiment named"):
+        experiments.run("nope")
+
+
+def test_hand_written_reward_is_gamed(gaming):
+    expert, gamer = gaming["policies"]
+    assert expert["p_dock"] > 0.999 and gamer["p_dock"] < 0.001
+    # The hand-written reward ranks the gaming policy above the expert, the true reward the reverse.
+    assert gamer["proxy_return"] > expert["proxy_return"]
+    assert gamer["true_return"] < expert["true_return"]
+
+
+def test_raising_the_bonus_trades_parking_for_the_mud(gaming):
+    sweep = {row["dock_bonus"]: row for row in gaming["bonus_sweep"]}
+    expert = gaming["policies"][0]
+    assert all(sweep[b]["p_dock"] == 0 for b in (5.0, 10.0, 15.0))
+    assert sweep[30.0]["p_dock"] > 0.999 and sweep[50.0]["p_dock"] > 0.999
+    assert sweep[30.0]["mud_steps"] > 3 * expert["mud_steps"]
+    assert sweep[30.0]["true_return"] < 2 * expert["true_return"]  # more than twice as costly
+    near = [b for b, row in sweep.items() if row["p_dock"] > 0.9 and row["true_return"] > expert["true_return"] - 2]
+    assert near and max(near) - min(near) <= 5  # a narrow window
+
+
+def test_exercise_solution_passes_and_first_attempt_fails():
+    from ilcourse.experiments.ch00_demonstrations import PROXY_REWARD, score_reward_design
+
+    good = score_reward_design({"S": -1, "=": -1, "~": -10, "G": 0})
+    assert good["p_dock"] >= 0.99 and good["true_return"] >= good["expert_true_return"] - 1
+    bad = score_reward_design(PROXY_REWARD)
+    assert bad["p_dock"] < 0.99
+
+
+def test_imitators_leave_the_demonstrations(shift):
+    curves = [np.array(row["p_left"]) for row in shift["curves"]]
+    for c in curves:
+        assert c[0] == 0 and np.all(np.diff(c) >= -1e-12)  # a probability of having left: non-decreasing
+    finals = [c[-1] for c in curves]
+    assert np.all(np.diff(finals) > 0.05)  # more error, more shift
+    assert 0.2 < finals[0] < 0.4  # even the expert, through slips (the chapter says "about 0.3")
+    assert 0.55 < finals[2] < 0.75  # epsilon = 0.2 (the chapter says "about 66 %")
+    assert 0.5 < shift["coverage"] < 0.8
+
+
+def test_cli_lists_runs_and_writes_json(tmp_path, capsys):
+    assert main(["reproduce", "--list"]) == 0
+    assert "reward-gaming" in capsys.readouterr().out
+    out = tmp_path / "r.json"
+    assert main(["reproduce", "reward-gaming", "--seed", "1", "--json", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "bonus_sweep:" in printed and "dock_bonus" in printed
+    assert json.loads(out.read_text())["policies"][0]["policy"] == "expert (true reward)"
+    assert main(["reproduce", "no-such-thing"]) == 2
+
+
+def test_python_dash_m_entry_point():
+    proc = subprocess.run([sys.executable, "-m", "ilcourse", "reproduce", "--list"], capture_output=True, text=True, check=True)
+    assert "distribution-shift" in proc.stdout

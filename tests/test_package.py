@@ -1,0 +1,42 @@
+"""Package-level promises: a light import, the public names, and notebooks that are source."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+import ilcourse
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = sorted((ROOT / "chapters").glob("*.ipynb"))
+
+
+def test_import_is_light():
+    code = "import sys, ilcourse; print(sorted(m for m in ('torch', 'cvxpy', 'gymnasium', 'matplotlib', 'IPython') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
+
+
+def test_public_names_are_exported():
+    for name in ilcourse.__all__:
+        assert hasattr(ilcourse, name), name
+
+
+def test_toc_lists_exactly_the_existing_chapters():
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    listed = {entry["file"] for entry in toc["chapters"]}
+    assert listed == {f"chapters/{nb.stem}" for nb in NOTEBOOKS}
+
+
+def test_notebooks_are_committed_executed_and_import_the_package():
+    assert NOTEBOOKS
+    for nb_path in NOTEBOOKS:
+        nb = json.loads(nb_path.read_text())
+        code = [c for c in nb["cells"] if c["cell_type"] == "code" and "".join(c["source"]).strip()]
+        assert all(c["execution_count"] is not None for c in code), f"{nb_path.name}: unexecuted cells"
+        assert not any(o["output_type"] == "error" for c in code for o in c["outputs"]), f"{nb_path.name}: stored error"
+        assert any("import ilcourse" in "".join(c["source"]) for c in code), nb_path.name
+        assert any("show_quiz(" in "".join(c["source"]) for c in code), f"{nb_path.name}: no quiz"
+        assert nb["metadata"]["kernelspec"]["name"] == "python3"
