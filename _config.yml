@@ -26,6 +26,7 @@ sphinx:
   config:
     bibtex_reference_style: author_year
     nb_execution_raise_on_error: true
+    nb_render_markdown_format: myst  # Markdown outputs (tables of results) get tables and math
     html_show_copyright: false
     # myst-parser checks footnotes before sphinxcontrib-bibtex has created the ones of
     # {footcite}; the citations render correctly (the browser tests check the pages).

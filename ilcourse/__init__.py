@@ -15,6 +15,7 @@ from .tabular import (
     bellman_residual,
     policy_evaluation,
     policy_return,
+    reach_probabilities,
     state_distributions,
     value_iteration,
 )
@@ -39,6 +40,7 @@ __all__ = [
     "optimal_expert",
     "policy_evaluation",
     "policy_return",
+    "reach_probabilities",
     "rollout",
     "state_distributions",
     "value_iteration",

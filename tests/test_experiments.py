@@ -42,7 +42,7 @@ def test_raising_the_bonus_trades_parking_for_the_mud(gaming):
     expert = gaming["policies"][0]
     assert all(sweep[b]["p_dock"] == 0 for b in (5.0, 10.0, 15.0))
     assert sweep[30.0]["p_dock"] > 0.999 and sweep[50.0]["p_dock"] > 0.999
-    assert sweep[30.0]["mud_steps"] > 3 * expert["mud_steps"]
+    assert sweep[30.0]["mud_steps"] > 3 and sweep[30.0]["mud_steps"] > 3 * expert["mud_steps"]  # "more than three steps in mud"
     assert sweep[30.0]["true_return"] < 2 * expert["true_return"]  # more than twice as costly
     near = [b for b, row in sweep.items() if row["p_dock"] > 0.9 and row["true_return"] > expert["true_return"] - 2]
     assert near and max(near) - min(near) <= 5  # a narrow window
@@ -65,7 +65,7 @@ def test_imitators_leave_the_demonstrations(shift):
     assert np.all(np.diff(finals) > 0.05)  # more error, more shift
     assert 0.2 < finals[0] < 0.4  # even the expert, through slips (the chapter says "about 0.3")
     assert 0.55 < finals[2] < 0.75  # epsilon = 0.2 (the chapter says "about 66 %")
-    assert 0.5 < shift["coverage"] < 0.8
+    assert 0.55 < shift["coverage"] < 0.75  # "about a third of the cells unvisited"
 
 
 def test_cli_lists_runs_and_writes_json(tmp_path, capsys):

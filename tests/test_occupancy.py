@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from ilcourse import mix_with_uniform, optimal_expert, rollout, state_distributions
+from ilcourse import GridWorld, mix_with_uniform, optimal_expert, reach_probabilities, rollout, state_distributions
 from ilcourse.envs.worlds import dock_world
 
 from .conftest import random_mdp
@@ -35,3 +35,19 @@ def test_time_indexed_policy_and_errors():
         state_distributions(mdp, steps, 3)
     with pytest.raises(ValueError, match="epsilon must lie"):
         mix_with_uniform(np.zeros(4, dtype=int), 2, 1.5)
+
+
+def test_reach_probabilities_on_a_corridor():
+    world = GridWorld.from_ascii("S...", {})
+    target = np.zeros(4, dtype=bool)
+    target[3] = True
+    right = np.ones(4, dtype=int)
+    np.testing.assert_allclose(reach_probabilities(world.mdp, right, target, 5), [0, 0, 0, 1, 1, 1])
+    # With a random walk the probability grows but never decreases, and matches sampling.
+    p = reach_probabilities(world.mdp, np.full((4, 4), 0.25), target, 12)
+    assert np.all(np.diff(p) >= -1e-12) and 0 < p[-1] < 1
+    demos = rollout(world.make_env(max_episode_steps=12), np.full((4, 4), 0.25), n_episodes=4000, seed=2)
+    hit = np.mean([3 in t.observations for t in demos])
+    assert abs(hit - p[-1]) < 0.03
+    with pytest.raises(ValueError, match="targets must be a boolean mask"):
+        reach_probabilities(world.mdp, right, target[:2], 3)

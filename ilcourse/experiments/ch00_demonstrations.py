@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 from ..data import rollout
 from ..envs.worlds import dock_world
 from ..experts import optimal_expert
 from ..policies import mix_with_uniform
-from ..tabular import TabularMDP, policy_return, state_distributions
+from ..tabular import policy_return, reach_probabilities, state_distributions
 from . import experiment
 
 # The designer's hand-written reward: "stay on the path, keep out of the mud, get to the dock".
@@ -105,11 +104,10 @@ def distribution_shift(seed: int = 0, n_demos: int = 10, n_steps: int = 40) -> d
     for traj in demos:
         covered[traj.observations] = True
     free = ~world.walls.ravel()
-    absorbing = _absorb(world.mdp, ~covered)
     curves = []
     for eps in (0.0, 0.1, 0.2, 0.3):
         pi = mix_with_uniform(expert.probs, world.mdp.n_actions, eps)
-        p_left = state_distributions(absorbing, pi, n_steps)[:, ~covered].sum(axis=1)
+        p_left = reach_probabilities(world.mdp, pi, ~covered, n_steps)
         curves.append({
             "epsilon": eps,
             "p_left_by_10": round(float(p_left[10]), 4),
@@ -131,12 +129,3 @@ def distribution_shift(seed: int = 0, n_demos: int = 10, n_steps: int = 40) -> d
         "occupancy": occupancy,
     }
 
-
-def _absorb(mdp: TabularMDP, states: np.ndarray) -> TabularMDP:
-    """The same MDP with ``states`` (a boolean mask) made absorbing: the chain stops counting once it enters them."""
-    A = mdp.n_actions
-    rows = np.repeat(states, A)
-    P = sp.csr_matrix(mdp.P) if not mdp.is_sparse else mdp.P.copy()
-    keep = sp.diags((~rows).astype(float)) @ P
-    loops = sp.csr_matrix((np.ones(rows.sum()), (np.flatnonzero(rows), np.repeat(np.flatnonzero(states), A))), shape=P.shape)
-    return TabularMDP((keep + loops).tocsr(), mdp.R, mdp.gamma, mdp.p0)

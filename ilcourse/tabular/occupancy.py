@@ -12,6 +12,7 @@ Chapter 0 uses them to show distributional shift exactly (no sampling noise); in
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 
 from ..policies import as_policy_matrix
 from .mdp import TabularMDP
@@ -46,3 +47,30 @@ def state_distributions(mdp: TabularMDP, policy, n_steps: int) -> np.ndarray:
         P_pi = stationary if stationary is not None else mdp.policy_transitions(as_policy_matrix(arr[t], mdp.n_states, mdp.n_actions))
         d[t + 1] = P_pi.T @ d[t]
     return d
+
+
+def reach_probabilities(mdp: TabularMDP, policy, targets: np.ndarray, n_steps: int) -> np.ndarray:
+    """Probability of having entered a target state by time t, for t = 0..n_steps.
+
+    The forward pass of :func:`state_distributions` on a copy of the model in which the
+    targets are absorbing: once the chain enters one it stays, so the mass on the targets
+    at time t is :math:`P(\\exists\\, u \\le t: s_u \\in \\text{targets})`. Chapter 0 uses it
+    for "has the learner left the states the demonstrations cover?".
+
+    Parameters
+    ----------
+    targets : ndarray of bool, shape (S,)
+        The states to reach.
+
+    Returns
+    -------
+    ndarray, shape (n_steps + 1,), non-decreasing
+    """
+    targets = np.asarray(targets, dtype=bool)
+    if targets.shape != (mdp.n_states,):
+        raise ValueError(f"targets must be a boolean mask of shape ({mdp.n_states},), got {targets.shape}")
+    rows = np.repeat(targets, mdp.n_actions)  # the (s, a) rows that leave a target state
+    P = sp.csr_matrix(mdp.P)
+    loops = sp.csr_matrix((np.ones(rows.sum()), (np.flatnonzero(rows), np.repeat(np.flatnonzero(targets), mdp.n_actions))), shape=P.shape)
+    absorbing = TabularMDP(sp.diags((~rows).astype(float)) @ P + loops, mdp.R, mdp.gamma, mdp.p0)
+    return state_distributions(absorbing, policy, n_steps)[:, targets].sum(axis=1)
