@@ -12,7 +12,6 @@ BIN    := $(CURDIR)/$(VENV)/bin
 STAMP  := $(VENV)/.installed
 # Put the venv first on PATH so that Jupyter's "python3" kernel is the course's Python.
 export PATH := $(BIN):$(PATH)
-export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
 NOTEBOOKS := $(wildcard chapters/*.ipynb)
@@ -40,8 +39,11 @@ notebooks: $(STAMP)
 	$(BIN)/jupyter nbconvert --to notebook --execute --inplace \
 	  --ExecutePreprocessor.timeout=600 --ExecutePreprocessor.store_widget_state=True $(NOTEBOOKS)
 
+# Root (containers, some classroom servers) must say so explicitly to Jupyter.
+ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root)
+
 lab: $(STAMP)
-	$(BIN)/jupyter lab --notebook-dir=$(CURDIR) chapters/
+	$(BIN)/jupyter lab $(ROOT_FLAG) --notebook-dir=$(CURDIR) chapters/
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/notebook_times.py

@@ -40,3 +40,13 @@ def test_notebooks_are_committed_executed_and_import_the_package():
         assert any("import ilcourse" in "".join(c["source"]) for c in code), nb_path.name
         assert any("show_quiz(" in "".join(c["source"]) for c in code), f"{nb_path.name}: no quiz"
         assert nb["metadata"]["kernelspec"]["name"] == "python3"
+
+
+def test_every_figure_cell_stored_its_figure():
+    """A cell that shows a matplotlib figure must have stored a PNG (the book renders only stored outputs)."""
+    for nb_path in NOTEBOOKS:
+        nb = json.loads(nb_path.read_text())
+        for i, cell in enumerate(nb["cells"]):
+            if cell["cell_type"] == "code" and "plt.show()" in "".join(cell["source"]):
+                kinds = [kind for out in cell["outputs"] for kind in out.get("data", {})]
+                assert "image/png" in kinds, f"{nb_path.name}, cell {i}: figure missing from the stored outputs"
