@@ -4,7 +4,7 @@
 #   make test       lint, unit tests, strict nbval over every chapter, strict book build
 #   make notebooks  re-execute every chapter in place (outputs and widget state stored)
 #   make lab        open JupyterLab on the course with the course's kernel
-#   make bench      print each notebook's execution time
+#   make bench      run the benchmarks (notebook times, tabular BC, simulation latency)
 
 PYTHON ?= python3
 VENV   := .venv
@@ -47,6 +47,8 @@ lab: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/notebook_times.py
+	$(BIN)/python benchmarks/bc_tabular.py
+	$(BIN)/python benchmarks/sim_latency.py
 
 # Re-resolve the lock from requirements.in (needs the package index).
 lock:

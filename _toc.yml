@@ -3,3 +3,4 @@ format: jb-book
 root: intro
 chapters:
   - file: chapters/00_learning_from_demonstrations
+  - file: chapters/01_behavioral_cloning

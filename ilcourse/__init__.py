@@ -8,6 +8,7 @@ PyTorch, Gymnasium and cvxpy are imported only by the modules that need them.
 from .data import Demonstrations, Trajectory, empirical_feature_expectations, rollout
 from .envs import ACTION_NAMES, GridWorld
 from .experts import optimal_expert
+from .learners import behavioral_clone_tabular, rollout_bc_policy
 from .policies import FunctionPolicy, Policy, TabularPolicy, as_policy, as_policy_matrix, mix_with_uniform
 from .tabular import (
     PlanningResult,
@@ -34,6 +35,7 @@ __all__ = [
     "Trajectory",
     "as_policy",
     "as_policy_matrix",
+    "behavioral_clone_tabular",
     "bellman_residual",
     "empirical_feature_expectations",
     "mix_with_uniform",
@@ -42,6 +44,7 @@ __all__ = [
     "policy_return",
     "reach_probabilities",
     "rollout",
+    "rollout_bc_policy",
     "state_distributions",
     "value_iteration",
 ]

@@ -3,7 +3,9 @@
 ``python -m ilcourse reproduce --list``
     list the named experiments with a one-line description;
 ``python -m ilcourse reproduce NAME [--seed N] [--json FILE]``
-    run one, print its results as tables, and optionally write them to FILE as JSON.
+    run one, print its results as tables, and optionally write them to FILE as JSON;
+``python -m ilcourse grade NOTEBOOK... [--timeout S]``
+    execute learners' copies of a chapter and print a score table (see :mod:`ilcourse.grading`).
 """
 
 from __future__ import annotations
@@ -24,8 +26,20 @@ def main(argv: list[str] | None = None) -> int:
     rep.add_argument("--list", action="store_true", help="list the experiments")
     rep.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     rep.add_argument("--json", metavar="FILE", help="also write the results to FILE as JSON")
+    grade = commands.add_parser("grade", help="execute learners' notebooks and print their exercise and quiz scores")
+    grade.add_argument("notebooks", nargs="+", metavar="NOTEBOOK")
+    grade.add_argument("--timeout", type=int, default=300, help="time limit per cell in seconds (default 300)")
     args = parser.parse_args(argv)
+    if args.command == "grade":
+        return _grade(args)
     return _reproduce(args, parser)
+
+
+def _grade(args: argparse.Namespace) -> int:
+    from .grading import format_grades, grade_notebook
+
+    print(format_grades([grade_notebook(path, timeout=args.timeout) for path in args.notebooks]))
+    return 0
 
 
 def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:

@@ -99,12 +99,40 @@ class TabularPolicy:
             return int(self.probs[s].argmax())
         return int(np.searchsorted(self._cdf[s], rng.random(), side="right"))
 
+    def act_batch(self, states, rng: np.random.Generator) -> np.ndarray:
+        """Sample one action per state of a batch (vectorised inverse-CDF sampling)."""
+        s = check_index_array(states, "states", self.n_states)
+        u = rng.random(len(s))[:, None]
+        return np.minimum((self._cdf[s] <= u).sum(axis=1), self.n_actions - 1)
+
     def greedy(self) -> TabularPolicy:
         """The deterministic policy :math:`s \\mapsto \\arg\\max_a \\pi(a \\mid s)` (lowest index on ties)."""
         return TabularPolicy(self.probs.argmax(axis=1), self.n_actions)
 
     def __repr__(self) -> str:
         return f"TabularPolicy(n_states={self.n_states}, n_actions={self.n_actions})"
+
+
+class DiscretizedPolicy:
+    """A tabular policy run on continuous observations through a discretiser: :math:`\\pi(a \\mid \\mathrm{cell}(o))`.
+
+    Parameters
+    ----------
+    table : TabularPolicy or array-like
+        The policy over cells.
+    discretizer : callable
+        Maps an observation (or a batch) to cell indices, e.g. :class:`ilcourse.envs.discretize.Discretizer`.
+    """
+
+    def __init__(self, table, discretizer) -> None:
+        self.table = table if isinstance(table, TabularPolicy) else TabularPolicy(table)
+        self.discretizer = discretizer
+
+    def act(self, obs, rng: np.random.Generator) -> int:
+        return self.table.act(self.discretizer(obs), rng)
+
+    def act_batch(self, obs, rng: np.random.Generator) -> np.ndarray:
+        return self.table.act_batch(self.discretizer(obs), rng)
 
 
 class FunctionPolicy:

@@ -218,3 +218,53 @@ QUIZ_COLORS = {
     "--jq-correct-color": "#009E73",
     "--jq-incorrect-color": "#D55E00",
 }
+
+
+QUIZ_MIME = "application/vnd.ilcourse.quiz+json"
+
+
+@dataclass(frozen=True)
+class QuizAnswers:
+    """Answers a learner recorded with :func:`record_answers`, scored against the quiz file."""
+
+    chapter: int
+    correct: tuple[str, ...]
+    wrong: tuple[str, ...]
+    total: int
+
+    def record(self) -> dict:
+        return {"chapter": self.chapter, "answered": len(self.correct) + len(self.wrong), "correct": len(self.correct), "total": self.total}
+
+    def __str__(self) -> str:
+        r = self.record()
+        text = f"quiz {self.chapter}: {r['correct']} of {r['total']} correct ({r['answered']} answered)"
+        return text + (f"; revisit: {', '.join(self.wrong)}" if self.wrong else "")
+
+    def _repr_mimebundle_(self, include=None, exclude=None) -> tuple[dict, dict]:
+        return {"text/plain": str(self)}, {QUIZ_MIME: self.record()}
+
+
+def record_answers(chapter: int, answers: dict[str, Any]) -> QuizAnswers:
+    """Score answers typed in Python, so that an instructor's grader can collect them.
+
+    ``answers`` maps question ids to: the number (1, 2, ...) of the chosen choice for a
+    single-choice question, a list of numbers for a multiple-choice one, a number for a
+    numeric one. Unknown ids raise; unanswered questions count as not answered.
+    """
+    quiz = load_quiz(quiz_path(chapter))
+    by_id = {q.id: q for q in quiz.questions}
+    unknown = set(answers) - set(by_id)
+    if unknown:
+        raise ValueError(f"quiz {chapter} has no question(s) {sorted(unknown)}; ids: {sorted(by_id)}")
+    correct, wrong = [], []
+    for qid, given in answers.items():
+        (correct if _is_correct(by_id[qid], given) else wrong).append(qid)
+    return QuizAnswers(quiz.chapter, tuple(correct), tuple(wrong), len(quiz.questions))
+
+
+def _is_correct(q: Question, given: Any) -> bool:
+    if q.type == "numeric":
+        return isinstance(given, int | float) and abs(float(given) - q.answer) <= q.tolerance
+    right = {i + 1 for i, c in enumerate(q.choices) if c.correct}
+    chosen = {given} if q.type == "single" else set(given if isinstance(given, list | tuple | set) else [given])
+    return chosen == right

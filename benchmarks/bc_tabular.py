@@ -1,0 +1,49 @@
+"""Tabular behavioral cloning on 10^6 (state, action) pairs: the package's vectorised count vs a plain Python loop.
+
+Run with ``.venv/bin/python benchmarks/bc_tabular.py``; both run in the same process on the
+same data, and the results are checked to be equal.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ilcourse.learners import behavioral_clone_tabular
+
+N_PAIRS, N_STATES, N_ACTIONS = 1_000_000, 1_000, 4
+
+
+def python_loop(states, actions, n_states, n_actions):
+    """The seed's sketch: one Python-level increment per pair."""
+    counts = np.ones((n_states, n_actions))
+    for s, a in zip(states.tolist(), actions.tolist(), strict=True):
+        counts[s, a] += 1
+    return counts / counts.sum(axis=1, keepdims=True)
+
+
+def best_of(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def main() -> None:
+    rng = np.random.default_rng(0)
+    states, actions = rng.integers(0, N_STATES, N_PAIRS), rng.integers(0, N_ACTIONS, N_PAIRS)
+    np.testing.assert_allclose(behavioral_clone_tabular((states, actions), N_STATES, N_ACTIONS), python_loop(states, actions, N_STATES, N_ACTIONS))
+    vectorised = best_of(lambda: behavioral_clone_tabular((states, actions), N_STATES, N_ACTIONS), 5)
+    loop = best_of(lambda: python_loop(states, actions, N_STATES, N_ACTIONS), 1)
+    print(f"tabular BC, {N_PAIRS:,} pairs, {N_STATES} states x {N_ACTIONS} actions (best time, same data, equal results)")
+    print(f"{'implementation':<28}{'seconds':>10}{'pairs/s':>14}")
+    for name, t in (("ilcourse (np.bincount)", vectorised), ("Python loop", loop)):
+        print(f"{name:<28}{t:>10.4f}{N_PAIRS / t:>14,.0f}")
+    print(f"speed-up: {loop / vectorised:.0f}x")
+
+
+if __name__ == "__main__":
+    main()

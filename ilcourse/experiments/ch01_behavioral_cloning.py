@@ -1,0 +1,157 @@
+"""Chapter 1 — Behavioral cloning: the mountain-car clone, compounding error, tabular vs neural."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..data import Demonstrations, rollout
+from ..envs.discretize import mountain_car_discretizer, track_discretizer
+from ..envs.track import TrackSpec, simulate_track
+from ..experts.mountain_car import mountain_car_expert
+from ..experts.track import TrackExpert
+from ..learners import behavioral_clone_tabular
+from ..policies import DiscretizedPolicy, TabularPolicy
+from . import experiment
+
+WIDE_MOUNTAIN_CAR = ([-1.2, -0.07], [0.5, 0.07])  # position, velocity: the whole box (the flag is at 0.5)
+
+
+def track_demos(spec: TrackSpec, n_demos: int, seed: int):
+    """``n_demos`` expert episodes on the road (the first k of them are the same for every ``n_demos >= k``)."""
+    return Demonstrations([simulate_track(spec, TrackExpert(spec), 1, seed=[seed, i]).to_demonstrations()[0] for i in range(n_demos)])
+
+
+def track_clone(spec: TrackSpec, demos, smoothing: float = 1.0) -> tuple[DiscretizedPolicy, np.ndarray]:
+    """Clone road demonstrations into a (t, x) table; returns the greedy clone and the visit count of every cell."""
+    disc = track_discretizer(spec)
+    cells = disc(demos.states)
+    table = behavioral_clone_tabular((cells, demos.actions), disc.n_states, 3, smoothing=smoothing)
+    visits = np.bincount(cells, minlength=disc.n_states)
+    return DiscretizedPolicy(TabularPolicy(table).greedy(), disc), visits
+
+
+@experiment("bc-mountain-car", chapter=1)
+def bc_mountain_car(seed: int = 0, n_demos: int = 10, n_bins: int = 20, n_eval: int = 300) -> dict:
+    """Tabular BC of the mountain-car expert from 10 rollouts: right where the expert went, uniform elsewhere.
+
+    The expert's rollouts (``seed``) are cloned on an ``n_bins x n_bins`` grid of
+    (position, velocity). Keys:
+
+    ``n_pairs``, ``visited_share``
+        dataset size and the share of grid cells it visits;
+    ``agreement_visited``
+        share of visited cells where the clone's most likely action is the expert's action
+        at the cell centre;
+    ``uniform_unvisited``
+        whether every unvisited cell has the uniform distribution;
+    ``success``
+        rows ``smoothing, start, success, stderr``: the sampled clone's share of episodes
+        reaching the flag within 200 steps, from the expert's start distribution and from
+        anywhere in the (position, velocity) box, ``n_eval`` episodes each;
+    ``grid``
+        ``{"visits": [...], "action": [...], "confidence": [...]}`` per cell (row-major
+        over position bins, velocity fastest), for the heatmaps.
+    """
+    import gymnasium as gym
+
+    from ..envs.wrappers import DiscretizedObservation, UniformStart
+
+    demos = rollout(gym.make("MountainCar-v0"), mountain_car_expert, n_episodes=n_demos, seed=seed)
+    disc = mountain_car_discretizer(n_bins)
+    cells = disc(demos.states)
+    visits = np.bincount(cells, minlength=disc.n_states)
+    expert_at_centres = np.array([mountain_car_expert(c) for c in disc.centres()])
+    rows = []
+    for smoothing in (1.0, 0.01):
+        table = behavioral_clone_tabular((cells, demos.actions), disc.n_states, 3, smoothing=smoothing)
+        for start in ("expert", "wide"):
+            env = gym.make("MountainCar-v0")
+            env = UniformStart(env, *WIDE_MOUNTAIN_CAR) if start == "wide" else env
+            runs = rollout(DiscretizedObservation(env, disc), table, n_episodes=n_eval, seed=seed + 1)
+            ok = np.array([t.terminated for t in runs], dtype=float)
+            rows.append({"smoothing": smoothing, "start": start, "success": round(ok.mean(), 4), "stderr": round(ok.std() / np.sqrt(n_eval), 4)})
+        if smoothing == 1.0:
+            seen = visits > 0
+            agreement = float((table.argmax(axis=1) == expert_at_centres)[seen].mean())
+            uniform = bool(np.allclose(table[~seen], 1 / 3))
+            grid = {"visits": visits.tolist(), "action": table.argmax(axis=1).tolist(), "confidence": np.round(table.max(axis=1), 4).tolist()}
+    return {
+        "n_pairs": demos.n_pairs,
+        "n_bins": n_bins,
+        "visited_share": round(float((visits > 0).mean()), 4),
+        "agreement_visited": round(agreement, 4),
+        "uniform_unvisited": uniform,
+        "success": rows,
+        "grid": grid,
+    }
+
+
+@experiment("bc-compounding-error", chapter=1)
+def bc_compounding_error(seed: int = 0, horizons: tuple[int, ...] = (10, 20, 40, 80, 160), demo_counts: tuple[int, ...] = (5, 20),
+                         n_seeds: int = 5, n_eval: int = 500) -> dict:
+    """BC's cost gap to the expert on the winding road grows about quadratically with the horizon T.
+
+    For each horizon T and number of demonstrations, ``n_seeds`` independent datasets are
+    cloned into a (t, x) table and the greedy clone and the expert are each run for
+    ``n_eval`` episodes. Keys:
+
+    ``gaps``
+        rows ``n_demos, T, expert_cost, bc_cost, gap`` (means over seeds);
+    ``fits``
+        rows ``n_demos, exponent``: slope of log(gap) against log(T) by least squares.
+    """
+    rows, fits = [], []
+    for n_demos in demo_counts:
+        gaps = []
+        for T in horizons:
+            spec = TrackSpec(horizon=T)
+            expert_cost, bc_cost = [], []
+            for k in range(n_seeds):
+                clone, _ = track_clone(spec, track_demos(spec, n_demos, seed=seed * 1000 + k))
+                bc_cost.append(simulate_track(spec, clone, n_eval, seed=seed * 1000 + 500 + k).costs.mean())
+                expert_cost.append(simulate_track(spec, TrackExpert(spec), n_eval, seed=seed * 1000 + 500 + k).costs.mean())
+            gap = float(np.mean(bc_cost) - np.mean(expert_cost))
+            gaps.append(gap)
+            rows.append({"n_demos": n_demos, "T": T, "expert_cost": round(float(np.mean(expert_cost)), 3),
+                         "bc_cost": round(float(np.mean(bc_cost)), 3), "gap": round(gap, 3)})
+        fits.append({"n_demos": n_demos, "exponent": round(float(np.polyfit(np.log(horizons), np.log(gaps), 1)[0]), 3)})
+    return {"gaps": rows, "fits": fits}
+
+
+@experiment("bc-tabular-vs-neural", chapter=1)
+def bc_tabular_vs_neural(seed: int = 0, n_demos: int = 10, n_eval: int = 500) -> dict:
+    """On the same 10 road demonstrations, a network generalises across positions but not beyond the horizon it saw.
+
+    Both clones learn from ``n_demos`` expert episodes of horizon 50. Keys:
+
+    ``held_out_accuracy``
+        the network's accuracy on expert pairs of fresh episodes;
+    ``costs``
+        rows ``setting, expert, tabular, neural``: mean episode cost from the expert's
+        start (spread 0.1), from a wide start (spread 1.5), and per step in the two halves
+        of a 100-step road (the network was trained on the first 50 steps only; the table
+        has no cells for t >= 50, so it is not evaluated there);
+    ``per_step_cost``
+        ``{"expert": [...], "neural": [...]}``, mean cost of each of the 100 steps.
+    """
+    from ..learners.neural_bc import fit_neural_bc
+
+    spec = TrackSpec(horizon=50)
+    expert = TrackExpert(spec)
+    demos = track_demos(spec, n_demos, seed=seed)
+    tabular, _ = track_clone(spec, demos)
+    net = fit_neural_bc(demos.states, demos.actions, n_actions=3, epochs=300, seed=seed)
+    test = simulate_track(spec, expert, 50, seed=seed + 7).to_demonstrations()
+    accuracy = float((net.predict(test.states) == test.actions).mean())
+    rows = []
+    for setting, spread in (("expert start", 0.1), ("wide start", 1.5)):
+        cost = {name: float(simulate_track(spec, pi, n_eval, start_spread=spread, seed=seed + 11).costs.mean())
+                for name, pi in (("expert", expert), ("tabular", tabular), ("neural", net))}
+        rows.append({"setting": setting, **{k: round(v, 3) for k, v in cost.items()}})
+    long = TrackSpec(horizon=100)
+    per_step = {name: simulate_track(long, pi, n_eval, seed=seed + 13).rewards for name, pi in (("expert", TrackExpert(long)), ("neural", net))}
+    for half, part in (("per step, t < 50", slice(0, 50)), ("per step, 50 <= t < 100", slice(50, 100))):
+        rows.append({"setting": half, "expert": round(float(-per_step["expert"][:, part].mean()), 3), "tabular": None,
+                     "neural": round(float(-per_step["neural"][:, part].mean()), 3)})
+    curves = {name: np.round(-r.mean(axis=0), 4).tolist() for name, r in per_step.items()}
+    return {"held_out_accuracy": round(accuracy, 4), "costs": rows, "per_step_cost": curves}

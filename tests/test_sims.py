@@ -1,0 +1,60 @@
+import base64
+import json
+import re
+
+import pytest
+
+from ilcourse.sims import Control, Simulation
+from ilcourse.sims.bc_coverage import BC_COVERAGE, DEMO_COUNTS
+
+
+def test_coverage_grows_with_demonstrations_and_rollout_reports_costs():
+    coverage = [BC_COVERAGE.result(n_demos=n, rollout=False)["coverage"] for n in DEMO_COUNTS]
+    assert all(b >= a for a, b in zip(coverage, coverage[1:], strict=False)) and coverage[-1] > coverage[0]
+    with_rollout = BC_COVERAGE.result(n_demos=5, rollout=True)
+    assert with_rollout["clone_cost"] > 3 * with_rollout["expert_cost"]  # the clone, off its data, is lost
+    assert "clone_cost" not in BC_COVERAGE.result(n_demos=5, rollout=False)
+
+
+def test_static_html_holds_every_frame_and_matches_the_pure_function():
+    page = BC_COVERAGE.static_html()
+    data = json.loads(re.search(r'<script type="application/json" class="ilsim-data">(.*?)</script>', page, re.S).group(1))
+    assert len(data["frames"]) == len(DEMO_COUNTS) * 2
+    for params in BC_COVERAGE.combinations():
+        key = "|".join(str(list(c.values).index(params[c.name])) for c in BC_COVERAGE.controls)
+        frame = data["frames"][key]
+        assert frame["summary"] == BC_COVERAGE.summary(BC_COVERAGE.result(**params))
+        assert base64.b64decode(frame["src"].split(",", 1)[1]) == BC_COVERAGE.render(**params)[0]
+    assert 'id="ilsim-bc-coverage"' in page and "http" not in page  # self-contained: no network
+
+
+def test_live_app_redraws_when_controls_move():
+    app = BC_COVERAGE.live_app()
+    before = (app.image.value, app.label.value)
+    app.set(n_demos=12)
+    assert app.image.value != before[0]
+    assert app.label.value == BC_COVERAGE.summary(BC_COVERAGE.result(n_demos=12, rollout=False))
+    app.set(rollout=True)
+    assert "clone's cost" in app.label.value and app.params() == {"n_demos": 12, "rollout": True}
+    with pytest.raises(ValueError, match="is not one of"):
+        app.set(n_demos=4)
+    with pytest.raises(ValueError, match="has no control 'speed'"):
+        app.set(speed=2)
+
+
+def test_show_emits_one_output_with_the_widget_and_the_static_fallback():
+    from IPython.core.interactiveshell import InteractiveShell
+    from IPython.utils.capture import capture_output
+
+    InteractiveShell.instance()
+    with capture_output() as cap:
+        BC_COVERAGE.show()
+    (out,) = cap.outputs
+    assert {"application/vnd.jupyter.widget-view+json", "text/html", "text/plain"} <= set(out.data)
+
+
+def test_declarations_are_validated():
+    with pytest.raises(ValueError, match="default 5 is not among"):
+        Control("n", "n", (1, 2), default=5)
+    with pytest.raises(ValueError, match="letters, digits and dashes"):
+        Simulation("bad name", "t", (), dict, print, str)
