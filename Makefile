@@ -26,13 +26,17 @@ $(STAMP): requirements.txt pyproject.toml
 	touch $@
 
 book: $(STAMP)
+	tools/fetch_assets.sh
 	$(BIN)/jupyter-book build . --quiet
 	@echo "Book: $(CURDIR)/_build/html/index.html"
 
 test: $(STAMP)
 	$(BIN)/ruff check .
+	tools/fetch_assets.sh
 	rm -rf _build
 	$(BIN)/jupyter-book build . -W -n --keep-going --quiet
+	$(BIN)/python tools/page_weights.py _build/html --limit-mb 5
+	tools/ensure_browser.sh
 	$(BIN)/python -m pytest tests chapters --nbval --nbval-current-env --nbval-cell-timeout=600 -p no:cacheprovider
 
 notebooks: $(STAMP)

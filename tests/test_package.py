@@ -50,3 +50,5 @@ def test_every_figure_cell_stored_its_figure():
             if cell["cell_type"] == "code" and "plt.show()" in "".join(cell["source"]):
                 kinds = [kind for out in cell["outputs"] for kind in out.get("data", {})]
                 assert "image/png" in kinds, f"{nb_path.name}, cell {i}: figure missing from the stored outputs"
+                alt = cell["metadata"].get("mystnb", {}).get("image", {}).get("alt", "")
+                assert len(alt) > 20, f"{nb_path.name}, cell {i}: a figure needs alt text (cell metadata mystnb.image.alt)"

@@ -133,9 +133,7 @@ class Simulation:
         result = self.result(**params)
         fig = Figure(figsize=self.figsize, dpi=self.dpi)
         self.draw(fig, result, params)
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", metadata={"Software": None})
-        return buf.getvalue(), self.summary(result)
+        return _png(fig), self.summary(result)
 
     def clear_cache(self) -> None:
         """Forget computed results and drawn frames (after editing the simulation's code, or for timing)."""
@@ -211,12 +209,25 @@ class LiveApp:
             self.inputs[name].value = value
 
 
+def _png(fig) -> bytes:
+    """The figure as a palette PNG (a few times smaller than RGBA: the static version embeds every frame)."""
+    from PIL import Image
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", metadata={"Software": None})
+    image = Image.open(io.BytesIO(buf.getvalue())).convert("RGB").quantize(colors=128)
+    out = io.BytesIO()
+    image.save(out, format="PNG", optimize=True)
+    return out.getvalue()
+
+
 def _widget(w, c: Control):
+    style = {"description_width": "initial"}
     if c.is_toggle:
         return w.ToggleButton(value=c.default, description=c.label)
     if all(isinstance(v, int) and not isinstance(v, bool) for v in c.values) and list(c.values) == list(range(c.values[0], c.values[-1] + 1)):
-        return w.IntSlider(value=c.default, min=c.values[0], max=c.values[-1], description=c.label, continuous_update=False)
-    return w.SelectionSlider(options=list(c.values), value=c.default, description=c.label, continuous_update=False)
+        return w.IntSlider(value=c.default, min=c.values[0], max=c.values[-1], description=c.label, continuous_update=False, style=style)
+    return w.SelectionSlider(options=list(c.values), value=c.default, description=c.label, continuous_update=False, style=style)
 
 
 def _key(controls: tuple[Control, ...], params: dict) -> str:
