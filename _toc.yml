@@ -4,3 +4,5 @@ root: intro
 chapters:
   - file: chapters/00_learning_from_demonstrations
   - file: chapters/01_behavioral_cloning
+  - file: chapters/02_dagger
+  - file: chapters/03_smile

@@ -13,8 +13,10 @@ import time
 import numpy as np
 
 from ilcourse.sims.bc_coverage import BC_COVERAGE
+from ilcourse.sims.dagger_showcase import DAGGER_SHOWCASE
+from ilcourse.sims.smile_mixing import SMILE_MIXING
 
-SIMULATIONS = (BC_COVERAGE,)
+SIMULATIONS = (BC_COVERAGE, DAGGER_SHOWCASE, SMILE_MIXING)
 TARGET_MS = 50.0
 
 
@@ -29,14 +31,14 @@ def latencies(sim) -> list[float]:
 
 
 def main() -> None:
-    print(f"{'simulation':<14}{'frames':>8}{'cold median ms':>16}{'cold max ms':>13}{'warm median ms':>16}  verdict (warm <= {TARGET_MS:.0f} ms)")
+    print(f"{'simulation':<18}{'frames':>8}{'cold median ms':>16}{'cold max ms':>13}{'warm median ms':>16}  verdict (warm <= {TARGET_MS:.0f} ms)")
     for sim in SIMULATIONS:
         sim.clear_cache()
         cold = latencies(sim)
         sim.static_html()  # what show() does: every frame rendered once
         warm = latencies(sim)
         ok = np.median(warm) <= TARGET_MS
-        print(f"{sim.name:<14}{len(cold):>8}{np.median(cold):>16.1f}{max(cold):>13.1f}{np.median(warm):>16.2f}  {'ok' if ok else 'OVER'}")
+        print(f"{sim.name:<18}{len(cold):>8}{np.median(cold):>16.1f}{max(cold):>13.1f}{np.median(warm):>16.2f}  {'ok' if ok else 'OVER'}")
 
 
 if __name__ == "__main__":

@@ -8,7 +8,7 @@ PyTorch, Gymnasium and cvxpy are imported only by the modules that need them.
 from .data import Demonstrations, Trajectory, empirical_feature_expectations, rollout
 from .envs import ACTION_NAMES, GridWorld
 from .experts import optimal_expert
-from .learners import behavioral_clone_tabular, rollout_bc_policy
+from .learners import behavioral_clone_tabular, dagger, rollout_bc_policy, smile
 from .policies import FunctionPolicy, Policy, TabularPolicy, as_policy, as_policy_matrix, mix_with_uniform
 from .tabular import (
     PlanningResult,
@@ -37,6 +37,7 @@ __all__ = [
     "as_policy_matrix",
     "behavioral_clone_tabular",
     "bellman_residual",
+    "dagger",
     "empirical_feature_expectations",
     "mix_with_uniform",
     "optimal_expert",
@@ -45,6 +46,7 @@ __all__ = [
     "reach_probabilities",
     "rollout",
     "rollout_bc_policy",
+    "smile",
     "state_distributions",
     "value_iteration",
 ]

@@ -21,7 +21,7 @@ import numpy as np
 
 MIME = "application/vnd.ilcourse.exercise+json"
 # Modules that register exercises, one per chapter.
-MODULES = ("ch01_behavioral_cloning",)
+MODULES = ("ch01_behavioral_cloning", "ch02_dagger", "ch03_smile")
 
 
 @dataclass(frozen=True)

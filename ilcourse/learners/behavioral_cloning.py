@@ -93,3 +93,40 @@ def rollout_bc_policy(policy, env, max_steps: int = 200, greedy: bool = True, se
     if greedy and isinstance(policy, np.ndarray) and policy.ndim == 2:
         policy = policy.argmax(axis=1)
     return rollout(env, policy, n_episodes=1, max_steps=max_steps, seed=seed)[0]
+
+
+class TabularLearner:
+    """Behavioral cloning into a table, as a reusable *learner* for DAgger and SMILe (chapters 2–3).
+
+    ``fit(states, actions)`` clones the pairs with :func:`behavioral_clone_tabular` and
+    returns a policy; with a ``discretizer`` the states are continuous observations,
+    mapped to cells first.
+
+    Parameters
+    ----------
+    n_states, n_actions : int
+        Size of the table (``n_states`` defaults to the discretizer's cell count).
+    discretizer : callable, optional
+        Maps observations (a batch) to cell indices.
+    smoothing : float
+        Pseudo-counts of the clone.
+    greedy : bool
+        Return the greedy clone (the textbook's rollout) instead of the stochastic one.
+    """
+
+    def __init__(self, n_actions: int, n_states: int | None = None, discretizer=None, smoothing: float = 1.0, greedy: bool = True) -> None:
+        if n_states is None and discretizer is None:
+            raise ValueError("TabularLearner needs n_states or a discretizer")
+        self.n_states = n_states if n_states is not None else discretizer.n_states
+        self.n_actions = n_actions
+        self.discretizer = discretizer
+        self.smoothing = smoothing
+        self.greedy = greedy
+
+    def fit(self, states, actions):
+        from ..policies import DiscretizedPolicy, TabularPolicy
+
+        cells = self.discretizer(np.asarray(states)) if self.discretizer is not None else np.asarray(states)
+        table = TabularPolicy(behavioral_clone_tabular((np.atleast_1d(cells), np.asarray(actions)), self.n_states, self.n_actions, self.smoothing))
+        table = table.greedy() if self.greedy else table
+        return DiscretizedPolicy(table, self.discretizer) if self.discretizer is not None else table

@@ -210,3 +210,13 @@ def _record_validation(history: dict, net: nn.Module, X: torch.Tensor, Y: torch.
             history.setdefault("val_accuracy", []).append(float((out.argmax(dim=-1) == Y).float().mean()))
         else:
             history.setdefault("val_loss", []).append(float(_loss(out, Y, loss, log_std)))
+
+
+class NeuralLearner:
+    """Neural behavioral cloning as a reusable *learner* for DAgger and SMILe: ``fit(states, actions)`` trains a fresh network."""
+
+    def __init__(self, **fit_kwargs) -> None:
+        self.fit_kwargs = fit_kwargs
+
+    def fit(self, states, actions) -> NeuralPolicy:
+        return fit_neural_bc(states, actions, **self.fit_kwargs)

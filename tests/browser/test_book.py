@@ -94,13 +94,14 @@ def test_every_quiz_question_gives_right_and_wrong_feedback(offline_page, book_u
         questions = page.evaluate(f"window['questions{quiz_id}']")
         wraps = page.locator(f"#{quiz_id} .Quiz")
         assert wraps.count() == len(questions), f"{path}: {len(questions)} questions, {wraps.count()} rendered"
+        shuffled = page.locator(f"#{quiz_id}").get_attribute("data-shuffleanswers") == "True"
         for i, q in enumerate(questions):
             wrap = wraps.nth(i)
             wrap.scroll_into_view_if_needed()
             if q["type"] == "numeric":
                 _check_numeric(wrap, q)
             else:
-                _check_choices(wrap, q)
+                _check_choices(wrap, q, shuffled)
         page.locator(f"#{quiz_id}").screenshot(path=str(screenshots / f"{Path(path).stem}-quiz-answered.png"))
     assert page.errors == []
 
@@ -116,20 +117,28 @@ def _lead(text: str) -> str:
     return re.split(r"\$|\\\(", text)[0].strip()[:40]
 
 
-def _check_choices(wrap, q):
+def _check_choices(wrap, q, shuffled: bool):
     buttons = wrap.locator(".MCButton")
     assert buttons.count() == len(q["answers"])
     wrong = [i for i, a in enumerate(q["answers"]) if not a["correct"]]
     right = [i for i, a in enumerate(q["answers"]) if a["correct"]]
-    texts = [buttons.nth(i).inner_text().strip() for i in range(buttons.count())]
+    texts = [" ".join(buttons.nth(i).inner_text().split()) for i in range(buttons.count())]
     for i in wrong[:1] + right[:1]:
         answer = q["answers"][i]
-        index = texts.index(next(t for t in texts if t.startswith(_lead(answer["answer"])[:20])))
+        # Unshuffled quizzes keep the file's order; otherwise find the button by its text.
+        index = i if not shuffled else max(range(len(texts)), key=lambda j: _common_prefix(texts[j], " ".join(answer["answer"].split())))
         buttons.nth(index).click()
         classes, text = _feedback(wrap)
         expected = "correct" if answer["correct"] else "incorrect"
         assert expected in classes.split(), f"{q['question'][:50]}: clicking {answer['answer'][:30]!r} showed {classes}"
         assert _lead(answer["feedback"]) in text, f"{q['question'][:50]}: feedback {text[:60]!r}"
+
+
+def _common_prefix(a: str, b: str) -> int:
+    n = 0
+    while n < min(len(a), len(b)) and a[n] == b[n]:
+        n += 1
+    return n
 
 
 def _check_numeric(wrap, q):

@@ -1,0 +1,75 @@
+"""Simulation 2 (chapter 2): DAgger, one round at a time.
+
+A 1-D agent follows the expert's winding target. Each DAgger step runs one round: the
+current learner drives from the wide start (its path in red), the expert labels every state
+it visited (the grey cells grow), and the learner is retrained on the whole aggregate.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..envs.discretize import track_discretizer
+from ..envs.track import TrackEnv, TrackSpec
+from ..experiments.ch01_behavioral_cloning import track_demos
+from ..experiments.ch02_dagger import WIDE, track_scores
+from ..experts.track import TrackExpert
+from ..learners import TabularLearner, dagger
+from .core import Control, Simulation
+
+SPEC = TrackSpec(horizon=50)
+ROUNDS = tuple(range(20))
+
+
+def compute(round: int, seed: int = 0) -> dict:
+    """DAgger up to ``round`` (one expert demonstration in round 0, one learner episode per later round).
+
+    Returns ``visits`` (cells of the aggregate), ``path`` (the states visited in that
+    round), ``coverage`` (share of on-road cells labelled) and ``cost`` (the policy's mean
+    cost from the wide start, 200 episodes).
+    """
+    disc = track_discretizer(SPEC)
+    learner = TabularLearner(3, discretizer=disc)
+    policy, history = dagger(TrackEnv(SPEC, start_spread=WIDE), TrackExpert(SPEC), round + 1, SPEC.horizon, learner=learner,
+                             initial_demos=track_demos(SPEC, 1, seed=seed), seed=seed)
+    states = np.concatenate([h.visited_states for h in history])
+    visits = np.bincount(disc(states), minlength=disc.n_states)
+    centres = disc.centres()
+    on_road = np.abs(centres[:, 1] - SPEC.centre(centres[:, 0] - 0.5)) <= 1.0
+    return {"visits": visits.reshape(disc.bins).tolist(), "path": history[-1].visited_states[:, 1].tolist(),
+            "coverage": float((visits > 0)[on_road].mean()), "cost": track_scores(SPEC, policy, WIDE, 200, seed + 1)["cost"]}
+
+
+def draw(fig, result: dict, params: dict) -> None:
+    from ..plotting import ROLE_COLORS
+
+    ax = fig.subplots()
+    fig.subplots_adjust(left=0.09, right=0.98, bottom=0.14, top=0.9)
+    ax.imshow((np.array(result["visits"]) > 0).T, origin="lower", aspect="auto", cmap="Greys", vmin=0, vmax=2.5,
+              extent=(0, SPEC.horizon, -SPEC.x_max, SPEC.x_max), interpolation="nearest")
+    t = np.arange(SPEC.horizon + 1)
+    ax.plot(t, SPEC.centre(t), color=ROLE_COLORS["expert"], lw=2.5, label="expert's target")
+    ax.plot(np.arange(len(result["path"])), result["path"], color=ROLE_COLORS["proxy"], lw=1.8,
+            label="expert demonstration" if params["round"] == 0 else "learner's rollout this round")
+    ax.set_xlim(0, SPEC.horizon)
+    ax.set_ylim(-SPEC.x_max, SPEC.x_max)
+    ax.set_xlabel("time step t")
+    ax.set_ylabel("position x")
+    ax.set_title(f"DAgger round {params['round']}: grey = expert-labelled cells")
+    ax.legend(loc="lower left", fontsize=8)
+
+
+def summary(result: dict) -> str:
+    return f"Coverage: {result['coverage']:.0%} | learner's cost from the wide start: {result['cost']:.1f}"
+
+
+DAGGER_SHOWCASE = Simulation(
+    name="dagger-showcase",
+    title="DAgger showcase: interactive dataset aggregation",
+    controls=(Control("round", "DAgger steps", ROUNDS),),
+    compute=compute,
+    draw=draw,
+    summary=summary,
+    alt="The road over time: expert-labelled cells in grey grow round by round; the red path is the states the learner visited in the "
+        "current round, which the expert then labels.",
+)

@@ -1,0 +1,83 @@
+chapter: 2
+title: DAgger
+questions:
+  - id: what-added
+    type: single
+    question: What does DAgger add to the training dataset at each iteration?
+    choices:
+      - text: The states the current learned policy visited, each labelled with the expert's action.
+        correct: true
+        feedback: "Yes: $\\mathcal D_{N+1} = \\mathcal D_N \\cup \\{(s, \\pi^*(s)) : s \\in \\mathrm{rollout}(\\pi_N)\\}$. The data comes from where the learner goes, the labels from the expert."
+      - text: The states the learner visited, labelled with the learner's own actions.
+        correct: false
+        feedback: "That would teach the learner its own mistakes. The whole point is to ask the expert what should have been done there."
+      - text: Fresh expert demonstrations from the expert's own start distribution.
+        correct: false
+        feedback: "More expert demonstrations only cover the expert's states again; the learner's states stay uncovered."
+      - text: Only the states where the learner's action differed from the expert's.
+        correct: false
+        feedback: "DAgger labels every visited state; states where the learner was already right still anchor the policy there."
+
+  - id: expert-access
+    type: single
+    question: What does DAgger need that behavioral cloning does not?
+    choices:
+      - text: An expert that can be asked for the right action in any state, during training.
+        correct: true
+        feedback: "Right: an interactive expert (a person at a console, a planner, a simulator with privileged information)."
+      - text: The expert's reward function.
+        correct: false
+        feedback: "DAgger never uses a reward; it only needs action labels."
+      - text: A differentiable model of the dynamics.
+        correct: false
+        feedback: "DAgger only needs to run the environment and to query the expert."
+
+  - id: horizon-exponents
+    type: single
+    question: "On the winding road the chapter fitted the extra cost over the expert as $c \\cdot T^k$. What did it find?"
+    choices:
+      - text: "BC: k about 2; DAgger: k about 1."
+        correct: true
+        feedback: "Yes (about 2.2 and 1.1): the quadratic and linear bounds of Ross and Bagnell, measured."
+      - text: "Both about 2."
+        correct: false
+        feedback: "DAgger's curve is much flatter: its gap at T = 160 is about 4, BC's about 370."
+      - text: "Both about 1."
+        correct: false
+        feedback: "BC's gap grows from about 1 to about 370 as T goes from 10 to 160: slope about 2."
+
+  - id: beta
+    type: single
+    question: "In this course (as in Ross et al. and the imitation library), DAgger's β is..."
+    choices:
+      - text: "the probability of executing the expert's action while collecting a round; the book's default is 0 from round 1 on."
+        correct: true
+        feedback: "Right. The imitation library uses the same meaning but lowers β linearly from 1 to 0 over its first rounds by default."
+      - text: "the probability of executing the learner's action; the book's default is 1."
+        correct: false
+        feedback: "Same policy, opposite wording; in our convention β is the expert's share, and the book's DAgger runs the learner alone (β = 0)."
+      - text: "the learning rate of the retraining step."
+        correct: false
+        feedback: "β mixes the policies that collect data; it has nothing to do with the optimiser."
+
+  - id: mountain-car
+    type: numeric
+    question: "On MountainCar, from the expert's own starts, BC's sampled clone reached the flag in about 41 % of episodes. What share did DAgger reach after 10 rounds? (As a fraction, two decimals.)"
+    answer: 0.89
+    tolerance: 0.03
+    feedback_correct: "Yes, about 0.89: DAgger's rounds visit the start region again and again, and each visit adds an expert label where BC had only one count against three pseudo-counts."
+    feedback_wrong: "Look at the MountainCar table of the chapter: the DAgger column, expert start."
+
+  - id: cost-rounds
+    type: multiple
+    question: "Which statements does the chapter's round-by-round table on the road support? (Choose all that apply.)"
+    choices:
+      - text: "The cost from the wide start falls from about 90 (round 0, which is BC) to about 8."
+        correct: true
+        feedback: "Yes, approaching the expert's cost of about 5.7 from that start."
+      - text: "Every round adds 250 expert queries."
+        correct: true
+        feedback: "Yes: each round labels the 250 states the learner visited."
+      - text: "The cost falls in every single round."
+        correct: false
+        feedback: "Not quite: it stalls between rounds 6 and 7. Progress is not guaranteed round by round, only on average."

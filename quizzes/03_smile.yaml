@@ -1,0 +1,69 @@
+chapter: 3
+title: SMILe
+questions:
+  - id: expert-influence
+    type: single
+    question: In SMILe, what happens to the expert's influence on data collection as iterations increase?
+    choices:
+      - text: "It decays geometrically: in round k the expert acts with probability $(1-\\beta)^{k-1}$."
+        correct: true
+        feedback: "Yes: a gradual hand-off from the expert to the learned mixture."
+      - text: "It stays constant at β."
+        correct: false
+        feedback: "β is the rate of decay, not the expert's share."
+      - text: "It grows, so that later rounds are safer."
+        correct: false
+        feedback: "The opposite: later rounds are driven more and more by the learned components."
+      - text: "The expert is removed after the first round, as in the book's DAgger."
+        correct: false
+        feedback: "That is DAgger with β = 0. SMILe hands over gradually."
+
+  - id: weights
+    type: numeric
+    question: "With β = 0.5 and 3 components, what is the weight $w_1$ of the first component in the final mixture? (Two decimals.)"
+    answer: 0.571
+    tolerance: 0.006
+    feedback_correct: "Right: $w \\propto (1, 0.5, 0.25)$, so $w_1 = 1/1.75 \\approx 0.57$."
+    feedback_wrong: "Weights are proportional to $(1-\\beta)^{i-1}$ for $i = 1, 2, 3$; normalise them to sum to 1."
+
+  - id: data-vs-policies
+    type: single
+    question: "What does SMILe aggregate, where DAgger aggregates data?"
+    choices:
+      - text: "Policies: each round trains a new component on that round's fresh data and adds it to a mixture."
+        correct: true
+        feedback: "Yes: no dataset grows; the mixture does."
+      - text: "Rewards: each round estimates a reward and plans with it."
+        correct: false
+        feedback: "That is inverse RL (chapters 4–5)."
+      - text: "Gradients: each round takes one gradient step on the union of all data."
+        correct: false
+        feedback: "SMILe never trains on the union; every component sees only its own round."
+
+  - id: vs-dagger
+    type: single
+    question: "With the same number of expert queries on the road, why did SMILe's mixture cost more than DAgger's policy?"
+    choices:
+      - text: "Each SMILe component learns from one round's data only, and a table cannot generalise beyond its data; DAgger's single policy learns from all of it."
+        correct: true
+        feedback: "Yes. The coarser 12-bin table, which generalises more, narrows the gap (cost about 24 against 7 at 6000 queries, from about 49 against 7 with 24 bins)."
+      - text: "SMILe uses fewer expert queries."
+        correct: false
+        feedback: "The budgets were matched exactly: the same rounds and the same number of labelled states per round."
+      - text: "SMILe ignores the expert's labels."
+        correct: false
+        feedback: "Every component is trained on expert labels."
+
+  - id: beta-tradeoff
+    type: multiple
+    question: "What did the β sweep show? (Choose all that apply.)"
+    choices:
+      - text: "A small β keeps the expert in charge longer (it executed about 78 % of the actions at β = 0.1)."
+        correct: true
+        feedback: "Yes: a slow hand-off."
+      - text: "A small β keeps training safer and the final result more stable across seeds."
+        correct: true
+        feedback: "Yes: the costliest collection round cost about 7 at β = 0.1 against about 47 at β = 0.9, and the spread of the final cost across seeds was smaller."
+      - text: "The largest β gave the best final mixture."
+        correct: false
+        feedback: "β = 0.9 gave the worst final cost (about 33); the best was near β = 0.3."
