@@ -17,6 +17,7 @@ from .tabular import (
     policy_evaluation,
     policy_return,
     reach_probabilities,
+    soft_value_iteration,
     state_distributions,
     value_iteration,
 )
@@ -47,6 +48,7 @@ __all__ = [
     "rollout",
     "rollout_bc_policy",
     "smile",
+    "soft_value_iteration",
     "state_distributions",
     "value_iteration",
 ]

@@ -1,16 +1,21 @@
 """The tabular core: finite MDPs, exact planning and state distributions (numpy/scipy only)."""
 
 from .mdp import TabularMDP
-from .occupancy import reach_probabilities, state_distributions
+from .occupancy import feature_expectations, occupancy, reach_probabilities, state_distributions
 from .planning import PlanningResult, bellman_residual, policy_evaluation, policy_return, value_iteration
+from .soft import SoftResult, soft_value_iteration
 
 __all__ = [
     "PlanningResult",
+    "SoftResult",
     "TabularMDP",
     "bellman_residual",
+    "feature_expectations",
+    "occupancy",
     "policy_evaluation",
     "policy_return",
     "reach_probabilities",
+    "soft_value_iteration",
     "state_distributions",
     "value_iteration",
 ]

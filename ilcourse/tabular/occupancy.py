@@ -74,3 +74,35 @@ def reach_probabilities(mdp: TabularMDP, policy, targets: np.ndarray, n_steps: i
     loops = sp.csr_matrix((np.ones(rows.sum()), (np.flatnonzero(rows), np.repeat(np.flatnonzero(targets), mdp.n_actions))), shape=P.shape)
     absorbing = TabularMDP(sp.diags((~rows).astype(float)) @ P + loops, mdp.R, mdp.gamma, mdp.p0)
     return state_distributions(absorbing, policy, n_steps)[:, targets].sum(axis=1)
+
+
+def occupancy(mdp: TabularMDP, policy, horizon: int | None = None) -> np.ndarray:
+    """Discounted state occupancy :math:`\\rho_\\pi(s) = \\sum_t \\gamma^t P(s_t = s)`.
+
+    Infinite horizon: the linear solve :math:`\\rho = (I - \\gamma P_\\pi^\\top)^{-1} p_0`
+    (total mass :math:`1/(1-\\gamma)`). With ``horizon`` :math:`H`: the forward pass
+    summed over :math:`t = 0..H`, for a stationary or time-indexed (H, S, A) policy (total
+    mass :math:`(1-\\gamma^{H+1})/(1-\\gamma)`, or :math:`H + 1` for :math:`\\gamma = 1`).
+    Chapters 4–5 turn it into feature expectations.
+    """
+    if horizon is not None:
+        d = state_distributions(mdp, policy, horizon)  # D_0..D_H (a time-indexed policy acts at t = 0..H-1)
+        return (mdp.gamma ** np.arange(horizon + 1)) @ d
+    import scipy.sparse.linalg as spla
+
+    P_pi = mdp.policy_transitions(as_policy_matrix(policy, mdp.n_states, mdp.n_actions))
+    if sp.issparse(P_pi):
+        return spla.spsolve((sp.identity(mdp.n_states, format="csc") - mdp.gamma * P_pi.T).tocsc(), mdp.p0)
+    return np.linalg.solve(np.eye(mdp.n_states) - mdp.gamma * P_pi.T, mdp.p0)
+
+
+def feature_expectations(mdp: TabularMDP, policy, features: np.ndarray, horizon: int | None = None) -> np.ndarray:
+    """Exact discounted feature expectations :math:`\\mu_\\pi = \\sum_s \\rho_\\pi(s)\\, \\beta(s)` of a policy.
+
+    ``features`` are state features (S, k). Matches
+    :func:`ilcourse.data.empirical_feature_expectations` in expectation (chapters 4–5).
+    """
+    F = np.asarray(features, dtype=float)
+    if F.ndim != 2 or F.shape[0] != mdp.n_states:
+        raise ValueError(f"features must have shape ({mdp.n_states}, k), got {F.shape}")
+    return occupancy(mdp, policy, horizon) @ F

@@ -1,0 +1,100 @@
+"""Soft value iteration: the backward pass of maximum (causal) entropy IRL (chapter 5).
+
+The soft Bellman backup replaces the max over actions by a log-sum-exp:
+
+.. math::
+    Q(s, a) = R(s, a) + \\gamma \\sum_{s'} T(s' \\mid s, a)\\, V(s'), \\qquad
+    V(s) = \\log \\sum_a \\exp Q(s, a), \\qquad
+    \\pi(a \\mid s) = \\exp\\big(Q(s, a) - V(s)\\big).
+
+``scipy.special.logsumexp`` subtracts the maximum before exponentiating, so large rewards
+do not overflow. Infinite horizon (:math:`\\gamma < 1`): iterate to a fixed point (the
+backup is a :math:`\\gamma`-contraction). Finite horizon :math:`H`: backward from
+:math:`V_H = 0`, giving a time-indexed soft policy :math:`\\pi_t`, and :math:`V_0(s)` is the
+log-partition function of the trajectories that start in :math:`s`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import logsumexp
+
+from .._validation import as_finite_array
+from .mdp import TabularMDP
+
+
+@dataclass(frozen=True)
+class SoftResult:
+    """Soft values and the soft-optimal policy.
+
+    Attributes
+    ----------
+    V : ndarray, shape (S,) or, with a horizon, (H + 1, S)
+    Q : ndarray, shape (S, A) or (H, S, A)
+    policy : ndarray, shape (S, A) or (H, S, A)
+        :math:`\\pi(a \\mid s) = \\exp(Q - V)`; rows sum to 1.
+    n_iters : int
+        Backups performed.
+    residual : float
+        :math:`\\|V_{k+1} - V_k\\|_\\infty` at the stop (0 for a finite horizon).
+    """
+
+    V: np.ndarray
+    Q: np.ndarray
+    policy: np.ndarray
+    n_iters: int
+    residual: float
+
+
+def soft_value_iteration(R, T, gamma: float = 0.99, n_iters: int = 50, *, tol: float = 1e-8, horizon: int | None = None,
+                         p0=None) -> SoftResult:
+    """Soft (log-sum-exp) value iteration.
+
+    Parameters
+    ----------
+    R : ndarray, shape (S, A) or (S,)
+        Reward.
+    T : ndarray (S, A, S), scipy.sparse (S * A, S), or TabularMDP
+        Transitions (of a :class:`TabularMDP`, only its transitions and ``p0`` are used).
+    gamma : float
+        Discount.
+    n_iters : int
+        Maximum number of backups for an infinite horizon.
+    tol : float
+        Stop early once :math:`\\|V_{k+1} - V_k\\|_\\infty <` ``tol``.
+    horizon : int, optional
+        Finite horizon :math:`H`: run exactly :math:`H` backward steps (``n_iters`` unused).
+    p0 : ndarray, optional
+        Initial distribution (only stored in the model; not needed for the values).
+
+    Returns
+    -------
+    SoftResult
+    """
+    if isinstance(T, TabularMDP):
+        T, p0 = (T.P if T.is_sparse else T.dense_T()), T.p0
+    mdp = TabularMDP(T, as_finite_array(R, "R", ndim=(1, 2)), gamma=gamma, p0=p0, horizon=horizon)
+    if horizon is not None:
+        return _finite(mdp)
+    if n_iters < 1 or tol <= 0:
+        raise ValueError(f"n_iters must be >= 1 and tol > 0, got {n_iters} and {tol}")
+    V, residual, k = np.zeros(mdp.n_states), np.inf, 0
+    while k < n_iters and residual >= tol:
+        V_new = logsumexp(mdp.q_values(V), axis=1)
+        residual = float(np.max(np.abs(V_new - V)))
+        V, k = V_new, k + 1
+    Q = mdp.q_values(V)
+    V = logsumexp(Q, axis=1)
+    return SoftResult(V, Q, np.exp(Q - V[:, None]), k, residual)
+
+
+def _finite(mdp: TabularMDP) -> SoftResult:
+    H, S, A = mdp.horizon, mdp.n_states, mdp.n_actions
+    V = np.zeros((H + 1, S))
+    Q = np.zeros((H, S, A))
+    for t in range(H - 1, -1, -1):
+        Q[t] = mdp.q_values(V[t + 1])
+        V[t] = logsumexp(Q[t], axis=1)
+    return SoftResult(V, Q, np.exp(Q - V[:-1, :, None]), H, 0.0)

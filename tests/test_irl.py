@@ -1,0 +1,132 @@
+"""Inverse RL against ground truth: feature matching, finite differences, margins, dense against sparse."""
+
+import numpy as np
+import pytest
+
+from ilcourse import GridWorld, optimal_expert
+from ilcourse.learners.max_margin_irl import max_margin_irl, mixture_weights, tabular_solver
+from ilcourse.learners.maxent_irl import expected_features, feature_tensor, maxent_irl, maxent_log_likelihood
+from ilcourse.tabular import TabularMDP, feature_expectations, soft_value_iteration
+
+H = 12
+
+
+def soft_expert(world, phi_true, horizon=H):
+    """The exact feature expectations of the soft-optimal policy of a known reward."""
+    Fsa = feature_tensor(world.one_hot_features(), world.mdp.n_states, 4)
+    soft = soft_value_iteration(Fsa @ phi_true, world.mdp, gamma=1.0, horizon=horizon)
+    model = TabularMDP(world.mdp.P, np.zeros(world.mdp.n_states), gamma=1.0, p0=world.mdp.p0, horizon=horizon)
+    return expected_features(model, soft.policy, Fsa, horizon), soft
+
+
+@pytest.mark.parametrize("sparse", [True, False])
+def test_maxent_matches_an_analytic_expert_occupancy_to_1e_3(sparse):
+    world = GridWorld(np.zeros((5, 5)), slip=0.1)
+    phi_true = np.random.default_rng(0).normal(size=25)
+    mu_E, _ = soft_expert(world, phi_true)
+    T = world.mdp if sparse else TabularMDP(world.mdp.dense_T(), np.zeros(25), gamma=0.9, p0=world.mdp.p0)
+    res = maxent_irl(None, T, world.one_hot_features(), gamma=1.0, lr=0.5, n_iters=3000, horizon=H, tol=1e-3, mu_E=mu_E)
+    assert res.residuals[-1] < 1e-3 and res.residuals[-1] < 0.05 * res.residuals[0]
+    np.testing.assert_allclose(res.policy.sum(axis=2), 1.0)
+
+
+def test_dense_and_sparse_transitions_learn_the_same_reward():
+    world = GridWorld(np.zeros((4, 4)), slip=0.2)
+    mu_E, _ = soft_expert(world, np.random.default_rng(1).normal(size=16))
+    dense = TabularMDP(world.mdp.dense_T(), np.zeros(16), gamma=0.9, p0=world.mdp.p0)
+    a = maxent_irl(None, world.mdp, world.one_hot_features(), gamma=1.0, lr=0.5, n_iters=50, horizon=H, tol=0, mu_E=mu_E)
+    b = maxent_irl(None, dense, world.one_hot_features(), gamma=1.0, lr=0.5, n_iters=50, horizon=H, tol=0, mu_E=mu_E)
+    np.testing.assert_allclose(a.phi, b.phi, atol=1e-10)
+
+
+def test_maxent_gradient_is_the_finite_difference_of_the_log_likelihood():
+    """With deterministic moves and one start state, sum_t log pi_t(a_t | s_t) = phi . mu(tau) - log Z(s_0) exactly,
+    so the finite difference of the demonstrations' log-likelihood must equal mu_E - E_pi[mu]."""
+    start = np.zeros((3, 3))
+    start[0, 0] = 1.0
+    world = GridWorld(np.zeros((3, 3)), start=start, slip=0.0)
+    F = world.one_hot_features()
+    Fsa = feature_tensor(F, 9, 4)
+    _, soft = soft_expert(world, np.random.default_rng(2).normal(size=9), horizon=6)
+    demos = _sample(world, soft.policy, n=40, horizon=6, seed=3)
+    phi = np.random.default_rng(4).normal(size=9) * 0.3
+    model = TabularMDP(world.mdp.P, np.zeros(9), gamma=1.0, p0=world.mdp.p0, horizon=6)
+    mu_E = maxent_irl(demos, world.mdp, F, gamma=1.0, lr=0.0, n_iters=1, horizon=6, tol=0).mu_E
+    grad = mu_E - expected_features(model, soft_value_iteration(Fsa @ phi, world.mdp, gamma=1.0, horizon=6).policy, Fsa, 6)
+    h = 1e-5
+    fd = np.array([(maxent_log_likelihood(phi + h * e, demos, world.mdp, F, horizon=6)
+                    - maxent_log_likelihood(phi - h * e, demos, world.mdp, F, horizon=6)) / (2 * h) for e in np.eye(9)])
+    np.testing.assert_allclose(fd, grad, atol=1e-6)
+
+
+def _sample(world, policy, n, horizon, seed):
+    """Trajectories of a time-indexed policy, through the Gymnasium environment."""
+    from ilcourse.data import Demonstrations, Trajectory
+
+    env = world.make_env(max_episode_steps=None)
+    rng = np.random.default_rng(seed)
+    trajs = []
+    for i in range(n):
+        obs, _ = env.reset(seed=seed * 1000 + i)
+        states, actions = [obs], []
+        for t in range(horizon):
+            a = int(rng.choice(4, p=policy[t, obs]))
+            obs, *_ = env.step(a)
+            states.append(obs)
+            actions.append(a)
+        trajs.append(Trajectory(np.array(states), np.array(actions), np.zeros(horizon), truncated=True))
+    return Demonstrations(trajs)
+
+
+@pytest.fixture(scope="module")
+def apprenticeship():
+    rng = np.random.default_rng(0)
+    base = GridWorld(np.zeros((8, 8)), slip=0.3, gamma=0.9)
+    F = base.macrocell_features(2)
+    w = np.zeros(16)
+    w[rng.choice(16, 3, replace=False)] = rng.random(3)
+    world = base.with_cell_reward((F @ (w / w.sum())).reshape(8, 8))
+    expert = optimal_expert(world.mdp)
+    return world, F, feature_expectations(world.mdp, expert.probs, F)
+
+
+def test_max_margin_mixture_reaches_within_eps_of_the_expert(apprenticeship):
+    world, F, mu_E = apprenticeship
+    res = max_margin_irl(mu_E, tabular_solver(world.mdp, F), 16, n_iters=60, form="book", eps=0.01, nonneg=False)
+    assert res.margins[-1] <= 0.01
+    assert np.linalg.norm(mu_E - res.mu_mix) <= 0.01 + 1e-6  # Abbeel & Ng: margin <= eps gives a mixture within eps
+    assert res.lam.min() >= 0 and res.lam.sum() == pytest.approx(1)
+
+
+def test_book_form_keeps_phi_in_the_unit_ball_and_nonnegative(apprenticeship):
+    world, F, mu_E = apprenticeship
+    res = max_margin_irl(mu_E, tabular_solver(world.mdp, F), 16, n_iters=5, form="book", eps=1e-6, nonneg=True)
+    assert np.linalg.norm(res.phi) <= 1 + 1e-6 and res.phi.min() >= -1e-8
+    assert all(b <= a + 1e-6 for a, b in zip(res.margins, res.margins[1:], strict=False))  # more competitors: smaller margin
+
+
+def test_soft_form_separates_and_its_mixture_beats_the_first_competitor(apprenticeship):
+    world, F, mu_E = apprenticeship
+    res = max_margin_irl(mu_E, tabular_solver(world.mdp, F), 16, n_iters=10, form="soft", C=1.0, eps=1e-3)
+    assert np.linalg.norm(mu_E - res.mu_mix) < np.linalg.norm(mu_E - res.mus[0])
+    with pytest.raises(ValueError, match="form must be one of"):
+        max_margin_irl(mu_E, tabular_solver(world.mdp, F), 16, form="hard")
+    with pytest.raises(ValueError, match=r"mu_E must have shape \(16,\)"):
+        max_margin_irl(mu_E[:3], tabular_solver(world.mdp, F), 16)
+
+
+def test_mixture_weights_recover_a_known_convex_combination():
+    mus = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
+    lam, mix = mixture_weights(np.array([0.25, 0.75]), mus)
+    np.testing.assert_allclose(mix, [0.25, 0.75], atol=1e-6)
+    assert lam.min() >= 0 and lam.sum() == pytest.approx(1)
+
+
+def test_maxent_from_sampled_demonstrations_improves_the_likelihood():
+    world = GridWorld(np.zeros((3, 3)), slip=0.2)
+    F = world.one_hot_features()
+    _, soft = soft_expert(world, np.random.default_rng(5).normal(size=9) * 2, horizon=6)
+    demos = _sample(world, soft.policy, n=200, horizon=6, seed=6)
+    res = maxent_irl(demos, world.mdp, F, gamma=1.0, lr=0.3, n_iters=300, horizon=6, tol=1e-4)
+    assert maxent_log_likelihood(res.phi, demos, world.mdp, F, horizon=6) > maxent_log_likelihood(np.zeros(9), demos, world.mdp, F, horizon=6)
+    assert res.residuals[-1] < 0.1 * res.residuals[0]
