@@ -31,7 +31,7 @@ def test_time_indexed_policy_and_errors():
     d = state_distributions(mdp, steps, 2)
     np.testing.assert_allclose(d[1], mdp.dense_T()[:, 0].T @ mdp.p0)
     np.testing.assert_allclose(d[2], mdp.dense_T()[:, 1].T @ d[1])
-    with pytest.raises(ValueError, match="needs n_steps=3 slices"):
+    with pytest.raises(ValueError, match=r"needs shape \(3, 4, 2\)"):
         state_distributions(mdp, steps, 3)
     with pytest.raises(ValueError, match="epsilon must lie"):
         mix_with_uniform(np.zeros(4, dtype=int), 2, 1.5)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from .._validation import check_distribution_rows
 from ..policies import as_policy_matrix
 from .mdp import TabularMDP
 
@@ -38,14 +39,18 @@ def state_distributions(mdp: TabularMDP, policy, n_steps: int) -> np.ndarray:
     if n_steps < 0:
         raise ValueError(f"n_steps must be non-negative, got {n_steps}")
     arr = np.asarray(policy)
-    if arr.ndim == 3 and arr.shape[0] != n_steps:
-        raise ValueError(f"a time-indexed policy needs n_steps={n_steps} slices, got shape {arr.shape}")
+    if arr.ndim == 3:
+        if arr.shape != (n_steps, mdp.n_states, mdp.n_actions):
+            raise ValueError(f"a time-indexed policy needs shape ({n_steps}, {mdp.n_states}, {mdp.n_actions}) (n_steps slices), got {arr.shape}")
+        check_distribution_rows(arr, "policy")
+        steps = arr
+    else:
+        steps = np.broadcast_to(as_policy_matrix(arr, mdp.n_states, mdp.n_actions), (n_steps, mdp.n_states, mdp.n_actions))
+    PT = mdp.P.T.tocsr() if mdp.is_sparse else mdp.P.T  # (S, S*A): one mat-vec per step
     d = np.zeros((n_steps + 1, mdp.n_states))
     d[0] = mdp.p0
-    stationary = None if arr.ndim == 3 else mdp.policy_transitions(as_policy_matrix(arr, mdp.n_states, mdp.n_actions))
     for t in range(n_steps):
-        P_pi = stationary if stationary is not None else mdp.policy_transitions(as_policy_matrix(arr[t], mdp.n_states, mdp.n_actions))
-        d[t + 1] = P_pi.T @ d[t]
+        d[t + 1] = PT @ (d[t][:, None] * steps[t]).ravel()  # d_{t+1}(s') = sum_{s,a} d_t(s) pi_t(a|s) T(s'|s,a)
     return d
 
 

@@ -1,0 +1,84 @@
+"""One soft backward pass plus one forward occupancy pass (H = 100, 4 actions, 30 % slip): ilcourse against `imitation`.
+
+For each grid size both libraries solve the same MDP with the same state reward in the same
+run; their soft values and state visitations must agree to 1e-8. `imitation` pins an older
+gymnasium, so it runs in its own environment, ``benchmarks/.imitation-env``, which this
+script creates on first use (``pip install torch==2.13.0 imitation``). It needs a dense
+(S, A, S) tensor: 3.2 GB at 100 x 100, so it is skipped there. Targets: at least 10x faster
+than `imitation` at 32 x 32, at least 30x at 48 x 48, and 100 x 100 in under 2 s.
+Run with ``.venv/bin/python benchmarks/irl_passes.py``.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ilcourse import GridWorld, soft_value_iteration, state_distributions
+
+H = 100
+SIZES = (16, 32, 48, 64, 100)
+DENSE_LIMIT = 64  # largest side for which imitation's dense tensor is built
+TARGETS = {32: 10.0, 48: 30.0}
+ENV = Path(__file__).resolve().parent / ".imitation-env"
+
+
+def imitation_python() -> Path | None:
+    python = ENV / "bin" / "python"
+    if not python.exists():
+        print("creating the imitation environment (once)...", flush=True)
+        try:
+            subprocess.run([sys.executable, "-m", "venv", str(ENV)], check=True)
+            subprocess.run([str(python), "-m", "pip", "install", "--quiet", "torch==2.13.0"], check=True)
+            subprocess.run([str(python), "-m", "pip", "install", "--quiet", "imitation"], check=True)
+        except subprocess.CalledProcessError as err:
+            print(f"could not build the imitation environment ({err}); timing ilcourse alone")
+            return None
+    return python
+
+
+def ilcourse_pass(world: GridWorld, R: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+    start = time.perf_counter()
+    soft = soft_value_iteration(R, world.mdp, gamma=1.0, horizon=H)
+    D = state_distributions(world.mdp, soft.policy, H)
+    return time.perf_counter() - start, soft.V, D
+
+
+def main() -> int:
+    python = imitation_python()
+    print(f"{'grid':>8}{'states':>8}{'ilcourse s':>12}{'imitation s':>13}{'speed-up':>10}{'max |diff|':>12}  target")
+    ok = True
+    for n in SIZES:
+        world = GridWorld(np.zeros((n, n)), slip=0.3)
+        R = np.random.default_rng(n).normal(size=n * n)
+        ours, V, D = min((ilcourse_pass(world, R) for _ in range(3)), key=lambda r: r[0])
+        theirs, diff = float("nan"), float("nan")
+        if python is not None and n <= DENSE_LIMIT:
+            with tempfile.TemporaryDirectory() as tmp:
+                src, out = Path(tmp) / "mdp.npz", Path(tmp) / "out.npz"
+                np.savez(src, T=world.mdp.dense_T(), R=R, p0=world.mdp.p0, H=H)
+                subprocess.run([str(python), str(Path(__file__).with_name("_imitation_worker.py")), str(src), str(out)], check=True)
+                res = np.load(out)
+                theirs = float(res["seconds"])
+                diff = max(float(np.abs(res["V"] - V[:-1]).max()), float(np.abs(res["D"] - D).max()))
+                ok &= diff < 1e-8
+        if n in TARGETS:
+            verdict = f">= {TARGETS[n]:.0f}x: {'ok' if theirs / ours >= TARGETS[n] else 'MISSED'}"
+            ok &= theirs / ours >= TARGETS[n]
+        elif n == 100:
+            verdict = f"< 2 s: {'ok' if ours < 2 else 'MISSED'}"
+            ok &= ours < 2
+        else:
+            verdict = ""
+        print(f"{n:>5}x{n:<3}{n * n:>8}{ours:>12.4f}{theirs:>13.4f}{theirs / ours:>10.1f}{diff:>12.2e}  {verdict}")
+    print("all targets met and results agree" if ok else "some target missed or results disagree")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
