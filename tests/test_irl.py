@@ -130,3 +130,18 @@ def test_maxent_from_sampled_demonstrations_improves_the_likelihood():
     res = maxent_irl(demos, world.mdp, F, gamma=1.0, lr=0.3, n_iters=300, horizon=6, tol=1e-4)
     assert maxent_log_likelihood(res.phi, demos, world.mdp, F, horizon=6) > maxent_log_likelihood(np.zeros(9), demos, world.mdp, F, horizon=6)
     assert res.residuals[-1] < 0.1 * res.residuals[0]
+
+
+def test_maxent_on_the_6x6_grid_and_simulation_4():
+    from ilcourse import experiments
+    from ilcourse.sims.maxent_heatmap import MAXENT_HEATMAP
+
+    run = experiments.run("maxent-gridworld", seed=0)
+    res = run["residuals"]
+    assert res[-1] < 0.1 * res[0]  # "the residual falls over iterations"
+    assert run["visited_correlation"] > 0.5
+    reward = np.array(run["snapshots"]["200"]).reshape(6, 6)
+    assert reward[0:2, 4:6].mean() > reward[3, 1:5].mean()  # the high region above the costly band
+    frames = [MAXENT_HEATMAP.result(iteration=k)["residual"] for k in MAXENT_HEATMAP.controls[0].values]
+    assert frames[-1] < frames[1]
+    assert "residual" in MAXENT_HEATMAP.render(iteration=50)[1]
