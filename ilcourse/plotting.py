@@ -95,3 +95,11 @@ def draw_trajectories(ax, world: GridWorld, trajectories, color: str | None = No
         offset = rng.uniform(-jitter, jitter, size=2)
         ax.plot(cols + offset[0], rows + offset[1], color=color or ROLE_COLORS["expert"], alpha=0.7, lw=1.2, **kwargs)
     return ax
+
+
+def draw_road_cells(ax, spec, visits) -> None:
+    """The winding road's (t, x) cells, grey where ``visits`` (T x bins) is positive, with the road's limits (chapters 1–2)."""
+    ax.imshow((np.asarray(visits) > 0).T, origin="lower", aspect="auto", cmap="Greys", vmin=0, vmax=2.5,
+              extent=(0, spec.horizon, -spec.x_max, spec.x_max), interpolation="nearest")
+    ax.set_xlim(0, spec.horizon)
+    ax.set_ylim(-spec.x_max, spec.x_max)

@@ -101,6 +101,13 @@ class TrackEnv(gym.Env):
         return np.array([self._t, self._x], dtype=np.float32)
 
 
+def road_coverage(spec: TrackSpec, discretizer, visits: np.ndarray, band: float = 1.0) -> float:
+    """Share of the road's (t, x) cells within ``band`` of the lane centre that have at least one visit (Simulations 1 and 2)."""
+    centres = discretizer.centres()
+    on_road = np.abs(centres[:, 1] - spec.centre(centres[:, 0] - 0.5)) <= band
+    return float((np.asarray(visits).ravel() > 0)[on_road].mean())
+
+
 @dataclass(frozen=True)
 class TrackEpisodes:
     """A batch of road episodes simulated in parallel: observations (n, T + 1, 2), actions (n, T), rewards (n, T)."""

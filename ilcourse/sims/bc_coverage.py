@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..envs.track import TrackSpec, simulate_track
+from ..envs.track import TrackSpec, road_coverage, simulate_track
 from ..experiments.ch01_behavioral_cloning import track_clone, track_demos
 from ..experts.track import TrackExpert
 from .core import Control, Simulation
@@ -31,10 +31,8 @@ def compute(n_demos: int, rollout: bool, seed: int = 0) -> dict:
     demos = track_demos(SPEC, n_demos, seed=seed)
     clone, visits = track_clone(SPEC, demos)
     disc = clone.discretizer
-    centres = disc.centres()
-    on_road = np.abs(centres[:, 1] - SPEC.centre(centres[:, 0] - 0.5)) <= BAND
     out = {
-        "coverage": float((visits > 0)[on_road].mean()),
+        "coverage": road_coverage(SPEC, disc, visits, BAND),
         "visits": visits.reshape(disc.bins).tolist(),
         "demo_paths": [traj.observations[:, 1].tolist() for traj in demos],
     }
@@ -47,21 +45,17 @@ def compute(n_demos: int, rollout: bool, seed: int = 0) -> dict:
 
 def draw(fig, result: dict, params: dict) -> None:
     """Covered cells (grey), the lane centre and demonstrations (green), the clone's runs (orange)."""
-    from ..plotting import ROLE_COLORS
+    from ..plotting import ROLE_COLORS, draw_road_cells
 
     ax = fig.subplots()
     fig.subplots_adjust(left=0.09, right=0.98, bottom=0.14, top=0.9)
-    visits = np.array(result["visits"]) > 0
-    ax.imshow(visits.T, origin="lower", aspect="auto", cmap="Greys", vmin=0, vmax=2.5,
-              extent=(0, SPEC.horizon, -SPEC.x_max, SPEC.x_max), interpolation="nearest")
+    draw_road_cells(ax, SPEC, result["visits"])
     t = np.arange(SPEC.horizon + 1)
     for path in result["demo_paths"]:
         ax.plot(t, path, color=ROLE_COLORS["expert"], lw=0.8, alpha=0.5)
     ax.plot(t, SPEC.centre(t), color=ROLE_COLORS["expert"], lw=2.5, label="lane centre (expert's target)")
     for i, path in enumerate(result.get("clone_paths", [])):
         ax.plot(t, path, color=ROLE_COLORS["learner"], lw=1.5, label="clone from its own start" if i == 0 else None)
-    ax.set_xlim(0, SPEC.horizon)
-    ax.set_ylim(-SPEC.x_max, SPEC.x_max)
     ax.set_xlabel("time step t (distance along the road)")
     ax.set_ylabel("lateral position x")
     ax.set_title(f"{params['n_demos']} expert demonstration(s); grey = cells with expert data")

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..envs.discretize import track_discretizer
-from ..envs.track import TrackEnv, TrackSpec
+from ..envs.track import TrackEnv, TrackSpec, road_coverage
 from ..experiments.ch01_behavioral_cloning import track_demos
 from ..experiments.ch02_dagger import WIDE, track_scores
 from ..experts.track import TrackExpert
@@ -34,25 +34,20 @@ def compute(round: int, seed: int = 0) -> dict:
                              initial_demos=track_demos(SPEC, 1, seed=seed), seed=seed)
     states = np.concatenate([h.visited_states for h in history])
     visits = np.bincount(disc(states), minlength=disc.n_states)
-    centres = disc.centres()
-    on_road = np.abs(centres[:, 1] - SPEC.centre(centres[:, 0] - 0.5)) <= 1.0
     return {"visits": visits.reshape(disc.bins).tolist(), "path": history[-1].visited_states[:, 1].tolist(),
-            "coverage": float((visits > 0)[on_road].mean()), "cost": track_scores(SPEC, policy, WIDE, 200, seed + 1)["cost"]}
+            "coverage": road_coverage(SPEC, disc, visits), "cost": track_scores(SPEC, policy, WIDE, 200, seed + 1)["cost"]}
 
 
 def draw(fig, result: dict, params: dict) -> None:
-    from ..plotting import ROLE_COLORS
+    from ..plotting import ROLE_COLORS, draw_road_cells
 
     ax = fig.subplots()
     fig.subplots_adjust(left=0.09, right=0.98, bottom=0.14, top=0.9)
-    ax.imshow((np.array(result["visits"]) > 0).T, origin="lower", aspect="auto", cmap="Greys", vmin=0, vmax=2.5,
-              extent=(0, SPEC.horizon, -SPEC.x_max, SPEC.x_max), interpolation="nearest")
+    draw_road_cells(ax, SPEC, result["visits"])
     t = np.arange(SPEC.horizon + 1)
     ax.plot(t, SPEC.centre(t), color=ROLE_COLORS["expert"], lw=2.5, label="expert's target")
     ax.plot(np.arange(len(result["path"])), result["path"], color=ROLE_COLORS["proxy"], lw=1.8,
             label="expert demonstration" if params["round"] == 0 else "learner's rollout this round")
-    ax.set_xlim(0, SPEC.horizon)
-    ax.set_ylim(-SPEC.x_max, SPEC.x_max)
     ax.set_xlabel("time step t")
     ax.set_ylabel("position x")
     ax.set_title(f"DAgger round {params['round']}: grey = expert-labelled cells")
