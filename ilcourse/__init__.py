@@ -8,13 +8,15 @@ PyTorch, Gymnasium and cvxpy are imported only by the modules that need them.
 from .data import Demonstrations, Trajectory, empirical_feature_expectations, rollout
 from .envs import ACTION_NAMES, GridWorld
 from .experts import optimal_expert
-from .learners import behavioral_clone_tabular, dagger, rollout_bc_policy, smile
+from .learners import behavioral_clone_tabular, dagger, max_margin_irl, maxent_irl, rollout_bc_policy, smile
 from .policies import FunctionPolicy, Policy, TabularPolicy, as_policy, as_policy_matrix, mix_with_uniform
 from .tabular import (
     PlanningResult,
     TabularMDP,
     bellman_residual,
+    feature_expectations,
     policy_evaluation,
+    policy_iteration,
     policy_return,
     reach_probabilities,
     soft_value_iteration,
@@ -40,9 +42,13 @@ __all__ = [
     "bellman_residual",
     "dagger",
     "empirical_feature_expectations",
+    "feature_expectations",
+    "max_margin_irl",
+    "maxent_irl",
     "mix_with_uniform",
     "optimal_expert",
     "policy_evaluation",
+    "policy_iteration",
     "policy_return",
     "reach_probabilities",
     "rollout",

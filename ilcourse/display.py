@@ -29,14 +29,17 @@ def markdown_table(rows: Sequence[dict[str, Any]], columns: dict[str, str] | Non
     rows : list of dict
     columns : dict, optional
         Keys to show, mapped to their column titles (default: every key of the first row).
+        A row without one of the keys shows a dash there.
     """
     from IPython.display import Markdown
 
     columns = columns or {k: k for k in rows[0]}
 
     def fmt(v: Any) -> str:
+        if v is None:
+            return "—"
         return f"{v:.{digits}g}" if isinstance(v, float) else str(v)
 
     lines = ["| " + " | ".join(columns.values()) + " |", "|" + "---|" * len(columns)]
-    lines += ["| " + " | ".join(fmt(row[k]) for k in columns) + " |" for row in rows]
+    lines += ["| " + " | ".join(fmt(row.get(k)) for k in columns) + " |" for row in rows]
     return Markdown("\n".join(lines))

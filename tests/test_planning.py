@@ -110,3 +110,27 @@ def test_policy_evaluation_rejects_bad_policies():
         policy_evaluation(mdp, np.array([0, 1, 2]))
     with pytest.raises(ValueError, match=r"policy matrix must have shape \(3, 2\)"):
         policy_evaluation(mdp, np.full((2, 2), 0.5))
+
+
+@pytest.mark.parametrize("sparse", [False, True])
+def test_policy_iteration_finds_the_value_iteration_optimum_in_few_evaluations(sparse):
+    from ilcourse.tabular import policy_iteration
+
+    mdp = random_mdp(30, 4, seed=13, gamma=0.99, sparse=sparse, k=3)
+    pi = policy_iteration(mdp)
+    vi = value_iteration(mdp, tol=1e-11)
+    np.testing.assert_allclose(pi.V, vi.V, atol=1e-7)
+    np.testing.assert_allclose(brute_force_values(mdp, pi.policy), vi.V, atol=1e-7)  # its policy is optimal
+    assert pi.residual < 1e-8 and pi.n_iters < vi.n_iters / 50
+
+
+def test_policy_iteration_does_not_cycle_on_ties_and_refuses_a_finite_horizon():
+    from ilcourse.tabular import policy_iteration
+
+    T = np.zeros((2, 3, 2))
+    T[:, :, 0] = 1.0
+    tied = TabularMDP(T, np.zeros((2, 3)), gamma=0.9)  # every action equally good
+    res = policy_iteration(tied)
+    assert res.n_iters == 1 and np.all(res.policy == 0)
+    with pytest.raises(ValueError, match="infinite-horizon"):
+        policy_iteration(random_mdp(3, 2, seed=0, gamma=1.0, horizon=4))

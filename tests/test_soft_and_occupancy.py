@@ -79,3 +79,14 @@ def test_exact_feature_expectations_match_the_empirical_ones_in_expectation():
     assert np.all(np.abs(per_episode.mean(axis=0) - exact) <= 5 * se + 1e-4)
     with pytest.raises(ValueError, match=r"features must have shape \(6, k\)"):
         feature_expectations(world.mdp, expert.probs, np.eye(3))
+
+
+def test_a_warm_start_reaches_the_same_soft_fixed_point_in_fewer_backups():
+    mdp = random_mdp(20, 3, seed=32, gamma=0.95, sparse=True, k=3)
+    cold = soft_value_iteration(mdp.R, mdp, gamma=0.95, n_iters=10_000, tol=1e-11)
+    warm = soft_value_iteration(mdp.R * 1.01, mdp, gamma=0.95, n_iters=10_000, tol=1e-11, V0=cold.V)
+    again = soft_value_iteration(mdp.R * 1.01, mdp, gamma=0.95, n_iters=10_000, tol=1e-11)
+    np.testing.assert_allclose(warm.V, again.V, atol=1e-8)
+    assert warm.n_iters < again.n_iters  # it starts closer: log(error) falls by log(gamma) per backup
+    with pytest.raises(ValueError, match="V0 must have shape"):
+        soft_value_iteration(mdp.R, mdp, gamma=0.95, V0=np.zeros(3))

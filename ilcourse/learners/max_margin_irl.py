@@ -116,21 +116,23 @@ def mixture_weights(mu_E: np.ndarray, mus: np.ndarray) -> tuple[np.ndarray, np.n
     import cvxpy as cp
 
     lam = cp.Variable(len(mus), nonneg=True)
-    cp.Problem(cp.Minimize(cp.sum_squares(mu_E - mus.T @ lam)), [cp.sum(lam) == 1]).solve()
+    # The norm (a second-order cone) has the same minimiser as its square and is better
+    # conditioned when feature expectations are large (they scale like 1 / (1 - gamma)).
+    cp.Problem(cp.Minimize(cp.norm(mu_E - mus.T @ lam, 2)), [cp.sum(lam) == 1]).solve(solver=cp.CLARABEL)
     weights = np.clip(np.asarray(lam.value, dtype=float), 0, None)
     weights /= weights.sum()
     return weights, mus.T @ weights
 
 
 def tabular_solver(mdp, features: np.ndarray) -> Callable:
-    """``phi -> (policy, mu)`` for a tabular MDP with state features (S, k): value iteration on :math:`R = \\beta\\phi`, exact :math:`\\mu`."""
-    from ..tabular import feature_expectations, value_iteration
+    """``phi -> (policy, mu)`` for a tabular MDP with state features (S, k): policy iteration on :math:`R = \\beta\\phi`, exact :math:`\\mu`."""
+    from ..tabular import feature_expectations, policy_iteration
 
     F = np.asarray(features, dtype=float)
 
     def solve(phi):
         model = mdp.with_reward(F @ np.asarray(phi, dtype=float))
-        policy = value_iteration(model, tol=1e-8).policy
+        policy = policy_iteration(model).policy
         return policy, feature_expectations(model, policy, F)
 
     return solve

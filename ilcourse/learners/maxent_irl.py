@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._validation import as_finite_array
 from ..data import Demonstrations, empirical_feature_expectations
 from ..tabular import TabularMDP, soft_value_iteration, state_distributions
 
@@ -61,7 +62,7 @@ def expected_features(mdp: TabularMDP, policy: np.ndarray, F: np.ndarray, horizo
 
 
 def maxent_irl(demos, T, beta_fn, gamma: float = 0.99, lr: float = 0.01, n_iters: int = 100, *, horizon: int | None = None,
-               tol: float = 1e-3, mu_E: np.ndarray | None = None, p0=None) -> MaxEntResult:
+               tol: float = 1e-3, mu_E: np.ndarray | None = None, p0=None, phi0: np.ndarray | None = None) -> MaxEntResult:
     """Maximum-entropy IRL by gradient ascent on the demonstrations' log-likelihood.
 
     Parameters
@@ -80,6 +81,11 @@ def maxent_irl(demos, T, beta_fn, gamma: float = 0.99, lr: float = 0.01, n_iters
         Stop when :math:`\\|\\mu_E - \\mathbb E_\\pi[\\mu]\\|_\\infty <` ``tol``.
     mu_E : ndarray, optional
         The expert's feature expectations, if known exactly.
+    p0 : ndarray, optional
+        Start distribution when ``T`` is a bare transition array.
+    phi0 : ndarray, shape (k,), optional
+        Starting weights (default 0). The log-likelihood is concave in :math:`\\phi`, so
+        the policy it converges to does not depend on them (chapter 5 checks this).
 
     Returns
     -------
@@ -92,11 +98,14 @@ def maxent_irl(demos, T, beta_fn, gamma: float = 0.99, lr: float = 0.01, n_iters
             raise ValueError("demos must be a Demonstrations dataset (or give mu_E)")
         mu_E = empirical_feature_expectations(demos, F, gamma)
     mu_E = np.asarray(mu_E, dtype=float)
-    phi = np.zeros(F.shape[2])
-    residuals = []
+    phi = np.zeros(F.shape[2]) if phi0 is None else as_finite_array(phi0, "phi0", ndim=1).copy()
+    if phi.shape != (F.shape[2],):
+        raise ValueError(f"phi0 must have shape ({F.shape[2]},) (one weight per feature), got {phi.shape}")
+    residuals, V = [], None
     for _ in range(n_iters):
         R = F @ phi
-        soft = soft_value_iteration(R, T, gamma=gamma, horizon=horizon, n_iters=10_000, tol=1e-10, p0=model.p0)
+        soft = soft_value_iteration(R, T, gamma=gamma, horizon=horizon, n_iters=10_000, tol=1e-10, p0=model.p0, V0=V)
+        V = soft.V if horizon is None else None  # warm start: the next reward is close to this one
         grad = mu_E - expected_features(model, soft.policy, F, horizon)
         residuals.append(float(np.max(np.abs(grad))))
         if residuals[-1] < tol:

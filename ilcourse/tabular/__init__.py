@@ -2,7 +2,7 @@
 
 from .mdp import TabularMDP
 from .occupancy import feature_expectations, occupancy, reach_probabilities, state_distributions
-from .planning import PlanningResult, bellman_residual, policy_evaluation, policy_return, value_iteration
+from .planning import PlanningResult, bellman_residual, policy_evaluation, policy_iteration, policy_return, value_iteration
 from .soft import SoftResult, soft_value_iteration
 
 __all__ = [
@@ -13,6 +13,7 @@ __all__ = [
     "feature_expectations",
     "occupancy",
     "policy_evaluation",
+    "policy_iteration",
     "policy_return",
     "reach_probabilities",
     "soft_value_iteration",

@@ -1,4 +1,4 @@
-"""Exact planning in a known tabular MDP: value iteration and policy evaluation.
+"""Exact planning in a known tabular MDP: value iteration, policy iteration and policy evaluation.
 
 Chapter 0 uses these to find the policy a hand-written reward really asks for; every
 later chapter uses them to build experts, to score learners on the true reward and, in
@@ -96,6 +96,43 @@ def value_iteration(mdp: TabularMDP, tol: float = 1e-8, max_iters: int = 100_000
             Q = mdp.q_values(V)
             return PlanningResult(V, Q, Q.argmax(axis=1), n, bellman_residual(mdp, V))
     raise RuntimeError(f"value_iteration did not reach tol={tol} in max_iters={max_iters} backups (residual {residual:.3g})")
+
+
+def policy_iteration(mdp: TabularMDP, max_iters: int = 1_000) -> PlanningResult:
+    """Optimal values and policy by policy iteration (infinite horizon).
+
+    Alternate exact evaluation :math:`V^{\\pi_k} = (I - \\gamma P_{\\pi_k})^{-1} r_{\\pi_k}` and
+    greedy improvement :math:`\\pi_{k+1}(s) = \\arg\\max_a Q^{\\pi_k}(s, a)`, keeping the current
+    action wherever it is already greedy (so ties cannot make it cycle), until the policy
+    is stable; it is then optimal. With :math:`\\gamma` near 1 this needs far fewer passes
+    than value iteration (each a sparse LU solve), which is why inverse RL's inner solver
+    (chapter 4) uses it.
+
+    Returns
+    -------
+    PlanningResult
+        ``n_iters`` counts policy evaluations; ``policy`` breaks ties towards the lowest
+        action index, as :func:`value_iteration` does.
+    """
+    if mdp.horizon is not None:
+        raise ValueError("policy_iteration needs an infinite-horizon mdp (horizon=None); use value_iteration for a finite horizon")
+    S = mdp.n_states
+    policy = np.zeros(S, dtype=int)
+    for n in range(1, max_iters + 1):
+        V = policy_evaluation(mdp, policy)
+        Q = mdp.q_values(V)
+        best = Q.max(axis=1)
+        current = Q[np.arange(S), policy]
+        improvable = current < best - 1e-12 * np.maximum(1.0, np.abs(best))
+        if not improvable.any():
+            return PlanningResult(V, Q, _lowest_greedy(Q, best), n, bellman_residual(mdp, V))
+        policy = np.where(improvable, Q.argmax(axis=1), policy)
+    raise RuntimeError(f"policy_iteration did not converge in max_iters={max_iters} evaluations")
+
+
+def _lowest_greedy(Q: np.ndarray, best: np.ndarray) -> np.ndarray:
+    """The lowest-index action within rounding of the maximum in each row."""
+    return np.argmax(Q >= (best - 1e-12 * np.maximum(1.0, np.abs(best)))[:, None], axis=1)
 
 
 def _backward_induction(mdp: TabularMDP) -> PlanningResult:

@@ -57,7 +57,7 @@ class SoftResult:
 
 
 def soft_value_iteration(R, T, gamma: float = 0.99, n_iters: int = 50, *, tol: float = 1e-8, horizon: int | None = None,
-                         p0=None) -> SoftResult:
+                         p0=None, V0: np.ndarray | None = None) -> SoftResult:
     """Soft (log-sum-exp) value iteration.
 
     Parameters
@@ -76,6 +76,10 @@ def soft_value_iteration(R, T, gamma: float = 0.99, n_iters: int = 50, *, tol: f
         Finite horizon :math:`H`: run exactly :math:`H` backward steps (``n_iters`` unused).
     p0 : ndarray, optional
         Initial distribution (only stored in the model; not needed for the values).
+    V0 : ndarray, shape (S,), optional
+        Starting values for an infinite horizon (default 0). The fixed point does not
+        depend on it; starting from the values of a nearby reward (as MaxEnt IRL does
+        between gradient steps) starts closer to it and needs fewer backups.
 
     Returns
     -------
@@ -88,7 +92,10 @@ def soft_value_iteration(R, T, gamma: float = 0.99, n_iters: int = 50, *, tol: f
         return _finite(mdp)
     if n_iters < 1 or tol <= 0:
         raise ValueError(f"n_iters must be >= 1 and tol > 0, got {n_iters} and {tol}")
-    V, residual, k = np.zeros(mdp.n_states), np.inf, 0
+    V = np.zeros(mdp.n_states) if V0 is None else as_finite_array(V0, "V0", ndim=1)
+    if V.shape != (mdp.n_states,):
+        raise ValueError(f"V0 must have shape ({mdp.n_states},), got {V.shape}")
+    residual, k = np.inf, 0
     while k < n_iters and residual >= tol:
         V_new = logsumexp_rows(mdp.q_values(V))
         residual = float(np.max(np.abs(V_new - V)))
