@@ -53,6 +53,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/notebook_times.py
 	$(BIN)/python benchmarks/bc_tabular.py
 	$(BIN)/python benchmarks/sim_latency.py
+	$(BIN)/python benchmarks/irl_passes.py
 
 # Re-resolve the lock from requirements.in (needs the package index).
 lock:

@@ -6,3 +6,5 @@ chapters:
   - file: chapters/01_behavioral_cloning
   - file: chapters/02_dagger
   - file: chapters/03_smile
+  - file: chapters/04_max_margin_irl
+  - file: chapters/05_maxent_irl

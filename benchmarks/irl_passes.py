@@ -6,6 +6,8 @@ gymnasium, so it runs in its own environment, ``benchmarks/.imitation-env``, whi
 script creates on first use (``pip install torch==2.13.0 imitation``). It needs a dense
 (S, A, S) tensor: 3.2 GB at 100 x 100, so it is skipped there. Targets: at least 10x faster
 than `imitation` at 32 x 32, at least 30x at 48 x 48, and 100 x 100 in under 2 s.
+The naive baseline is the per-state Python loop of the course's seed sketch (one dense
+row product per state and action and step), timed on the two smallest grids.
 Run with ``.venv/bin/python benchmarks/irl_passes.py``.
 """
 
@@ -49,15 +51,39 @@ def ilcourse_pass(world: GridWorld, R: np.ndarray) -> tuple[float, np.ndarray, n
     return time.perf_counter() - start, soft.V, D
 
 
+NAIVE_LIMIT = 32  # largest side for which the per-state loops are timed
+
+
+def naive_pass(T: np.ndarray, R: np.ndarray, p0: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+    """The same two passes written state by state, as the seed sketches them."""
+    start = time.perf_counter()
+    S, A, _ = T.shape
+    V, D = np.zeros((H + 1, S)), np.zeros((H + 1, S))
+    pi = np.zeros((H, S, A))
+    for t in range(H - 1, -1, -1):
+        for s in range(S):
+            q = np.array([R[s] + T[s, a] @ V[t + 1] for a in range(A)])
+            V[t, s] = np.log(np.sum(np.exp(q - q.max()))) + q.max()
+            pi[t, s] = np.exp(q - V[t, s])
+    D[0] = p0
+    for t in range(H):
+        for s in range(S):
+            D[t + 1] += D[t, s] * (pi[t, s] @ T[s])
+    return time.perf_counter() - start, V, D
+
+
 def main() -> int:
     python = imitation_python()
-    print(f"{'grid':>8}{'states':>8}{'ilcourse s':>12}{'imitation s':>13}{'speed-up':>10}{'max |diff|':>12}  target")
+    print(f"{'grid':>8}{'states':>8}{'ilcourse s':>12}{'imitation s':>13}{'speed-up':>10}{'naive s':>10}{'vs naive':>10}{'max |diff|':>12}  target")
     ok = True
     for n in SIZES:
         world = GridWorld(np.zeros((n, n)), slip=0.3)
         R = np.random.default_rng(n).normal(size=n * n)
         ours, V, D = min((ilcourse_pass(world, R) for _ in range(3)), key=lambda r: r[0])
-        theirs, diff = float("nan"), float("nan")
+        theirs, naive, diff = float("nan"), float("nan"), 0.0
+        if n <= NAIVE_LIMIT:
+            naive, V_naive, D_naive = naive_pass(world.mdp.dense_T(), R, world.mdp.p0)
+            diff = max(float(np.abs(V_naive - V).max()), float(np.abs(D_naive - D).max()))
         if python is not None and n <= DENSE_LIMIT:
             with tempfile.TemporaryDirectory() as tmp:
                 src, out = Path(tmp) / "mdp.npz", Path(tmp) / "out.npz"
@@ -65,8 +91,8 @@ def main() -> int:
                 subprocess.run([str(python), str(Path(__file__).with_name("_imitation_worker.py")), str(src), str(out)], check=True)
                 res = np.load(out)
                 theirs = float(res["seconds"])
-                diff = max(float(np.abs(res["V"] - V[:-1]).max()), float(np.abs(res["D"] - D).max()))
-                ok &= diff < 1e-8
+                diff = max(diff, float(np.abs(res["V"] - V[:-1]).max()), float(np.abs(res["D"] - D).max()))
+        ok &= diff < 1e-8
         if n in TARGETS:
             verdict = f">= {TARGETS[n]:.0f}x: {'ok' if theirs / ours >= TARGETS[n] else 'MISSED'}"
             ok &= theirs / ours >= TARGETS[n]
@@ -75,7 +101,7 @@ def main() -> int:
             ok &= ours < 2
         else:
             verdict = ""
-        print(f"{n:>5}x{n:<3}{n * n:>8}{ours:>12.4f}{theirs:>13.4f}{theirs / ours:>10.1f}{diff:>12.2e}  {verdict}")
+        print(f"{n:>5}x{n:<3}{n * n:>8}{ours:>12.4f}{theirs:>13.4f}{theirs / ours:>10.1f}{naive:>10.3f}{naive / ours:>10.0f}{diff:>12.2e}  {verdict}")
     print("all targets met and results agree" if ok else "some target missed or results disagree")
     return 0 if ok else 1
 

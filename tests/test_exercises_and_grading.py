@@ -74,3 +74,40 @@ def test_grader_scores_a_class_without_crashing(tmp_path):
     assert grades[3].exercises["behavioral_clone_tabular"].startswith("not run") and "longer than 5 s" in grades[3].problem
     table = format_grades(grades)
     assert "ada" in table and "not attempted" in table and len(table.splitlines()) == 6
+
+
+def test_feature_expectation_exercise_accepts_a_linear_solve_and_rejects_truncation():
+    def solve(T, policy, p0, features, gamma):
+        P = np.einsum("sa,sat->st", policy, T)
+        return np.linalg.solve(np.eye(len(p0)) - gamma * P.T, p0) @ features
+
+    def truncated(T, policy, p0, features, gamma):
+        P, d, mu = np.einsum("sa,sat->st", policy, T), p0.copy(), 0.0
+        for t in range(1000):  # exact enough for gamma = 0.9, not for 0.99
+            mu, d = mu + gamma**t * d @ features, d @ P
+        return mu
+
+    assert check("feature_expectations", solve).status == "passed"
+    report = check("feature_expectations", truncated)
+    assert report.status == "failed" and [r.name for r in report.results if not r.passed] == ["γ close to 1"]
+
+
+def test_soft_value_iteration_exercise_needs_a_stable_log_sum_exp():
+    def stable(R, T, gamma, n_iters):
+        V = np.zeros(R.shape[0])
+        for _ in range(n_iters):
+            Q = R + gamma * T @ V
+            m = Q.max(axis=1)
+            V = m + np.log(np.exp(Q - m[:, None]).sum(axis=1))
+        return V
+
+    def naive(R, T, gamma, n_iters):
+        V = np.zeros(R.shape[0])
+        for _ in range(n_iters):
+            V = np.log(np.exp(R + gamma * T @ V).sum(axis=1))
+        return V
+
+    assert check("soft_value_iteration", stable).status == "passed"
+    with np.errstate(over="ignore"):
+        report = check("soft_value_iteration", naive)
+    assert [r.name for r in report.results if not r.passed] == ["large rewards"]

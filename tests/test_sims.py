@@ -58,3 +58,21 @@ def test_declarations_are_validated():
         Control("n", "n", (1, 2), default=5)
     with pytest.raises(ValueError, match="letters, digits and dashes"):
         Simulation("bad name", "t", (), dict, print, str)
+
+
+def test_a_playing_control_gets_a_run_button_live_and_static():
+    import ipywidgets as w
+
+    from ilcourse.sims.maxent_heatmap import MAXENT_HEATMAP
+
+    page = MAXENT_HEATMAP.static_html()
+    assert 'class="ilsim-play" data-play="iteration"' in page and "setInterval" in page
+    assert "ilsim-play" not in BC_COVERAGE.static_html()  # only where asked for
+    app = MAXENT_HEATMAP.live_app()
+    (play,) = [c for c in app.widget.children[1].children if isinstance(c, w.Play)]
+    slider = app.inputs["iteration"]
+    assert (play.min, play.max) == (0, len(MAXENT_HEATMAP.controls[0].values) - 1)
+    slider.index = play.max  # what the browser link does at the last step
+    assert app.label.value == MAXENT_HEATMAP.summary(MAXENT_HEATMAP.result(iteration=MAXENT_HEATMAP.controls[0].values[-1]))
+    with pytest.raises(ValueError, match="only a slider can play"):
+        Control("flag", "flag", (False, True), play=True)

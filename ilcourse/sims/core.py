@@ -28,15 +28,22 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+PLAY_INTERVAL_MS = 700  # one frame per step of a playing control
+
 
 @dataclass(frozen=True)
 class Control:
-    """A control of a simulation: a slider over ``values``, or a toggle when the values are (False, True)."""
+    """A control of a simulation: a slider over ``values``, or a toggle when the values are (False, True).
+
+    With ``play=True`` the slider gets a Run button that steps through the values in order,
+    one frame every :data:`PLAY_INTERVAL_MS` (an iteration counter, as in Simulation 4).
+    """
 
     name: str
     label: str
     values: tuple
     default: Any = None
+    play: bool = False
 
     def __post_init__(self) -> None:
         if not self.values:
@@ -45,6 +52,8 @@ class Control:
         if default not in self.values:
             raise ValueError(f"control {self.name!r}: default {default!r} is not among its values {self.values}")
         object.__setattr__(self, "default", default)
+        if self.play and self.is_toggle:
+            raise ValueError(f"control {self.name!r}: only a slider can play, not a toggle")
 
     @property
     def is_toggle(self) -> bool:
@@ -156,9 +165,11 @@ class Simulation:
         root = f"ilsim-{self.name}"
         controls_html = "\n".join(_control_html(c) for c in self.controls)
         data = json.dumps({"controls": [{"name": c.name, "values": list(c.values)} for c in self.controls], "frames": frames})
+        play = _PLAY_SCRIPT.replace("PLAY_MS", str(PLAY_INTERVAL_MS)) if any(c.play for c in self.controls) else ""
+        script = _STATIC_SCRIPT.replace("ROOT_ID", root).replace("PLAY_SCRIPT", play)
         return _STATIC_TEMPLATE.format(
             root=root, title=html.escape(self.title), controls=controls_html, src=first["src"], alt=html.escape(self.alt or self.title),
-            summary=html.escape(first["summary"]), data=data.replace("</", "<\\/"), script=_STATIC_SCRIPT.replace("ROOT_ID", root),
+            summary=html.escape(first["summary"]), data=data.replace("</", "<\\/"), script=script,
         )
 
     # -- the live version -------------------------------------------------------
@@ -186,13 +197,14 @@ class LiveApp:
 
         self.sim = sim
         self.inputs = {c.name: _widget(w, c) for c in sim.controls}
+        players = [_player(w, c, self.inputs[c.name]) for c in sim.controls if c.play]
         png, text = sim.render()
         self.image = w.Image(value=png, format="png", layout=w.Layout(max_width="100%"))
         self.label = w.HTML(value=html.escape(text, quote=False))
         for widget in self.inputs.values():
             widget.observe(self._on_change, names="value")
         header = w.HTML(value=f"<b>{html.escape(sim.title)}</b>")
-        self.widget = w.VBox([header, w.HBox(list(self.inputs.values())), self.image, self.label])
+        self.widget = w.VBox([header, w.HBox(players + list(self.inputs.values())), self.image, self.label])
 
     def params(self) -> dict[str, Any]:
         return {name: widget.value for name, widget in self.inputs.items()}
@@ -230,6 +242,17 @@ def _widget(w, c: Control):
     return w.SelectionSlider(options=list(c.values), value=c.default, description=c.label, continuous_update=False, style=style)
 
 
+def _player(w, c: Control, slider):
+    """A Run button for ``slider``, linked in the browser (its steps reach the kernel as slider changes)."""
+    if isinstance(slider, w.IntSlider):
+        play = w.Play(value=slider.value, min=slider.min, max=slider.max, interval=PLAY_INTERVAL_MS, description="Run")
+        w.jslink((play, "value"), (slider, "value"))
+    else:
+        play = w.Play(value=slider.index, min=0, max=len(c.values) - 1, interval=PLAY_INTERVAL_MS, description="Run")
+        w.jslink((play, "value"), (slider, "index"))
+    return play
+
+
 def _key(controls: tuple[Control, ...], params: dict) -> str:
     """Frame key: the index of each control's value, joined by '|' (the JavaScript builds the same)."""
     return "|".join(str(list(c.values).index(params[c.name])) for c in controls)
@@ -240,7 +263,8 @@ def _control_html(c: Control) -> str:
         pressed = "true" if c.default else "false"
         return f'<button type="button" class="ilsim-toggle" data-control="{c.name}" aria-pressed="{pressed}">{html.escape(c.label)}</button>'
     index = list(c.values).index(c.default)
-    return (f'<label class="ilsim-slider">{html.escape(c.label)} '
+    play = f'<button type="button" class="ilsim-play" data-play="{c.name}">▶ Run</button> ' if c.play else ""
+    return (play + f'<label class="ilsim-slider">{html.escape(c.label)} '
             f'<input type="range" data-control="{c.name}" min="0" max="{len(c.values) - 1}" step="1" value="{index}" '
             f'aria-label="{html.escape(c.label)}"> <output class="ilsim-value">{html.escape(str(c.default))}</output></label>')
 
@@ -262,6 +286,24 @@ _STATIC_TEMPLATE = """<div class="ilsim" id="{root}">
 <script>{script}</script>
 </div>"""
 
+_PLAY_SCRIPT = """  root.querySelectorAll(".ilsim-play").forEach(function (button) {
+    var el = root.querySelector('[data-control="' + button.getAttribute("data-play") + '"]');
+    var timer = null;
+    function step(value) { el.value = String(value); el.dispatchEvent(new Event("input")); }
+    function stop() { clearInterval(timer); timer = null; button.textContent = "\\u25B6 Run"; }
+    button.addEventListener("click", function () {
+      if (timer) { stop(); return; }
+      step(0);
+      button.textContent = "\\u25A0 Stop";
+      timer = setInterval(function () {
+        var next = Number(el.value) + 1;
+        if (next <= Number(el.max)) { step(next); }
+        if (next >= Number(el.max)) { stop(); }
+      }, PLAY_MS);
+    });
+  });
+"""
+
 _STATIC_SCRIPT = """(function () {
   var root = document.getElementById("ROOT_ID");
   if (!root) { return; }
@@ -276,7 +318,7 @@ _STATIC_SCRIPT = """(function () {
     root.querySelector(".ilsim-frame").src = frame.src;
     root.querySelector(".ilsim-summary").textContent = frame.summary;
   }
-  data.controls.forEach(function (c) {
+PLAY_SCRIPT  data.controls.forEach(function (c) {
     var el = root.querySelector('[data-control="' + c.name + '"]');
     if (el.tagName === "BUTTON") {
       el.addEventListener("click", function () {

@@ -53,7 +53,7 @@ def summary(result: dict) -> str:
 MAXENT_HEATMAP = Simulation(
     name="maxent-heatmap",
     title="MaxEnt IRL: reward heatmap recovery",
-    controls=(Control("iteration", "Run MaxEnt IRL (iterations)", SNAPSHOTS),),
+    controls=(Control("iteration", "MaxEnt IRL iterations", SNAPSHOTS, play=True),),
     compute=compute,
     draw=draw,
     summary=summary,

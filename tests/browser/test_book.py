@@ -192,3 +192,18 @@ def test_every_simulation_control_redraws_the_precomputed_frame(offline_page, bo
                     assert shown != before
                 root.screenshot(path=str(screenshots / f"{sim_id}-{key.replace('|', '_')}.png"))
     assert page.errors == []
+
+
+def test_the_run_button_plays_simulation_4_to_its_last_iteration(offline_page, book_url):
+    page = open_page(offline_page, book_url, "chapters/05_maxent_irl.html")
+    (sim_id,) = [s for s in simulations_on(page) if "maxent" in s]
+    root = page.locator(f"#{sim_id}")
+    root.scroll_into_view_if_needed()
+    data = json.loads(root.locator("script.ilsim-data").text_content())
+    last = data["frames"][str(len(data["controls"][0]["values"]) - 1)]
+    root.locator(".ilsim-play").click()
+    page.wait_for_function(f"() => document.querySelector('#{sim_id} .ilsim-summary').textContent === {json.dumps(last['summary'])}",
+                           timeout=20_000)
+    assert root.locator("img.ilsim-frame").get_attribute("src") == last["src"]
+    assert root.locator(".ilsim-play").inner_text().strip() == "▶ Run"  # it stopped at the end
+    assert page.errors == []
