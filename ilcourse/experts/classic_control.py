@@ -1,0 +1,63 @@
+"""Hand-designed experts for Gymnasium's classic-control tasks, and Ho & Ermon's subsampled demonstrations (chapter 6).
+
+* **CartPole-v1**: push the cart towards the side the pole is falling to, a linear rule
+  :math:`a = [\\theta + 0.5\\dot\\theta + 0.05x + 0.1\\dot x > 0]` that balances for the
+  full 500 steps from every start the tests try.
+* **Acrobot-v1**: pump energy by applying the torque in the direction the second joint
+  is already turning, :math:`a = 1 + \\mathrm{sign}(\\dot\\theta_2)` (torque -1, 0, +1); it swings
+  the tip above the bar in about 80 steps, close to the expert of Ho & Ermon (-75 return).
+
+Ho & Ermon subsample expert trajectories (every 10th pair for CartPole, every 5th for
+Acrobot and MountainCar) so that few trajectories really are few data;
+:func:`subsampled_pairs` does the same.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..data import Demonstrations, rollout
+from ..policies import FunctionPolicy
+
+SUBSAMPLE = {"CartPole-v1": 10, "Acrobot-v1": 5, "MountainCar-v0": 5}
+
+
+def cartpole_action(obs) -> int:
+    """The CartPole expert's action for one observation (x, ẋ, θ, θ̇)."""
+    x, x_dot, theta, theta_dot = obs
+    return int(theta + 0.5 * theta_dot + 0.05 * x + 0.1 * x_dot > 0)
+
+
+def acrobot_action(obs) -> int:
+    """The Acrobot expert's action for one observation (cos θ1, sin θ1, cos θ2, sin θ2, θ̇1, θ̇2)."""
+    return int(1 + np.sign(obs[5]))
+
+
+EXPERTS = {"CartPole-v1": cartpole_action, "Acrobot-v1": acrobot_action}
+
+
+def classic_control_expert(env_id: str) -> FunctionPolicy:
+    """The hand-designed expert of ``env_id`` as a policy."""
+    if env_id not in EXPERTS:
+        raise ValueError(f"no hand-designed expert for {env_id!r}; known: {', '.join(EXPERTS)}")
+    return FunctionPolicy(EXPERTS[env_id])
+
+
+def expert_demonstrations(env_id: str, n_trajectories: int, seed: int = 0) -> Demonstrations:
+    """``n_trajectories`` full episodes of the expert, from seeded starts."""
+    import gymnasium as gym
+
+    return rollout(gym.make(env_id), classic_control_expert(env_id), n_episodes=n_trajectories, seed=seed)
+
+
+def subsampled_pairs(demos: Demonstrations, every: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Every ``every``-th (state, action) pair of each trajectory, from a random offset: arrays (m, d) and (m,)."""
+    if every < 1:
+        raise ValueError(f"every must be a positive integer, got {every!r}")
+    rng = np.random.default_rng(seed)
+    obs, actions = [], []
+    for traj in demos:
+        start = int(rng.integers(every))
+        obs.append(np.asarray(traj.states)[start::every])
+        actions.append(np.asarray(traj.actions)[start::every])
+    return np.concatenate(obs).astype(np.float32), np.concatenate(actions).astype(np.int64)

@@ -1,0 +1,254 @@
+"""Proximal policy optimisation (PPO) for discrete actions: the policy step of GAIL (chapter 6).
+
+GAIL needs a model-free RL learner that improves a policy from sampled rewards. This is
+PPO with the clipped surrogate of Schulman et al. (2017), written to be read in one sitting:
+
+* **Rollouts** from a Gymnasium vector environment in ``SAME_STEP`` autoreset mode: when a
+  sub-environment's episode ends, ``step`` returns the first observation of the next
+  episode and puts the last one in ``info["final_obs"]``. Every stored transition is then a
+  real one, and a cut-off (truncated) episode can be bootstrapped from its final state.
+* **Generalised advantage estimation** (GAE, Schulman et al. 2016):
+
+  .. math::
+      \\delta_t = r_t + \\gamma (1 - d^{term}_t)\\, V(s_{t+1}) - V(s_t), \\qquad
+      \\hat A_t = \\delta_t + \\gamma\\lambda (1 - d_t)\\, \\hat A_{t+1},
+
+  where :math:`d^{term}_t` marks a true termination (no future value) and
+  :math:`d_t` any episode end (termination or truncation: the next transition belongs to
+  another episode). After truncation :math:`s_{t+1}` is the final observation.
+* **The update**: for a few epochs over shuffled minibatches, minimise
+
+  .. math::
+      -\\mathbb E\\big[\\min(\\rho_t \\hat A_t,\\ \\mathrm{clip}(\\rho_t, 1-\\epsilon, 1+\\epsilon)\\hat A_t)\\big]
+      + c_v\\, \\mathbb E[(V(s_t) - \\hat R_t)^2] - c_e\\, \\mathbb E[\\mathcal H(\\pi(\\cdot \\mid s_t))],
+
+  with :math:`\\rho_t = \\pi_\\theta(a_t \\mid s_t) / \\pi_{old}(a_t \\mid s_t)` and
+  :math:`\\hat R_t = \\hat A_t + V_{old}(s_t)`; advantages are standardised per minibatch.
+
+The reward is a parameter of :func:`collect`'s caller: PPO on the environment's reward
+is plain RL; GAIL replaces it by the discriminator's reward.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+from torch import nn
+
+from ..learners.neural_bc import mlp
+
+
+@dataclass(frozen=True)
+class PPOConfig:
+    """Hyper-parameters (defaults suit the classic-control tasks of chapter 6)."""
+
+    n_envs: int = 8
+    n_steps: int = 64  # per environment and rollout: n_envs * n_steps transitions per update
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    clip: float = 0.2
+    lr: float = 1e-3
+    n_epochs: int = 10
+    minibatch_size: int = 128
+    ent_coef: float = 0.0
+    vf_coef: float = 0.5
+    max_grad_norm: float = 0.5
+    hidden: tuple[int, ...] = (64, 64)
+    anneal_lr: bool = True  # decay the step size linearly to 0 over the run: a steadier final policy
+
+
+@contextmanager
+def torch_threads(n: int) -> Iterator[None]:
+    """Run the block (or the decorated function) with ``n`` torch threads, then restore the setting; one is fastest for small networks."""
+    previous = torch.get_num_threads()
+    torch.set_num_threads(n)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(previous)
+
+
+class ActorCritic(nn.Module):
+    """Separate policy (logits) and value networks over observations standardised by fixed statistics."""
+
+    def __init__(self, obs_dim: int, n_actions: int, hidden: tuple[int, ...] = (64, 64), obs_mean=None, obs_std=None) -> None:
+        super().__init__()
+        self.actor = mlp(obs_dim, n_actions, hidden)
+        self.critic = mlp(obs_dim, 1, hidden)
+        mean = np.zeros(obs_dim) if obs_mean is None else np.asarray(obs_mean)
+        std = np.ones(obs_dim) if obs_std is None else np.asarray(obs_std)
+        self.register_buffer("obs_mean", torch.as_tensor(mean, dtype=torch.float32))
+        self.register_buffer("obs_std", torch.as_tensor(std, dtype=torch.float32))
+
+    def _x(self, obs: torch.Tensor) -> torch.Tensor:
+        return (obs - self.obs_mean) / self.obs_std
+
+    def dist(self, obs: torch.Tensor) -> torch.distributions.Categorical:
+        return torch.distributions.Categorical(logits=self.actor(self._x(obs)))
+
+    def value(self, obs: torch.Tensor) -> torch.Tensor:
+        return self.critic(self._x(obs)).squeeze(-1)
+
+    def act(self, obs, rng: np.random.Generator | None = None) -> int:
+        """The most likely action for one observation: the :class:`~ilcourse.policies.Policy` interface, used to evaluate."""
+        with torch.no_grad():
+            return int(self.actor(self._x(torch.as_tensor(np.asarray(obs, dtype=np.float32)[None]))).argmax())
+
+
+@dataclass
+class Rollout:
+    """One batch of ``n_steps`` transitions from each of ``n_envs`` environments, arrays of shape (n_steps, n_envs, ...)."""
+
+    obs: np.ndarray
+    actions: np.ndarray
+    logp: np.ndarray
+    values: np.ndarray
+    env_rewards: np.ndarray
+    terminated: np.ndarray
+    truncated: np.ndarray
+    next_values: np.ndarray  # V(s_{t+1}), with s_{t+1} the final observation where an episode ended
+    episode_returns: list = field(default_factory=list)  # true returns of the episodes that ended in this batch
+
+    @property
+    def n_transitions(self) -> int:
+        return self.actions.size
+
+    def pairs(self) -> tuple[np.ndarray, np.ndarray]:
+        """All (state, action) pairs, flattened: ``(n, obs_dim)`` and ``(n,)``."""
+        return self.obs.reshape(-1, self.obs.shape[-1]), self.actions.reshape(-1)
+
+
+class Collector:
+    """Steps a vector environment with the current policy, keeping the state between rollouts."""
+
+    def __init__(self, envs, seed: int) -> None:
+        self.envs = envs
+        self.obs, _ = envs.reset(seed=seed)
+        self.running = np.zeros(envs.num_envs)
+
+    def collect(self, model: ActorCritic, n_steps: int) -> Rollout:
+        """``n_steps`` steps of every environment with actions sampled from ``model``; values are computed in one batch at the end."""
+        n = self.envs.num_envs
+        obs_buf = np.zeros((n_steps, n) + self.obs.shape[1:], dtype=np.float32)
+        successors = np.zeros_like(obs_buf)  # s_{t+1}: the final observation where an episode ended
+        act_buf = np.zeros((n_steps, n), dtype=np.int64)
+        logp, rewards, terminated, truncated = (np.zeros((n_steps, n)) for _ in range(4))
+        returns = []
+        for t in range(n_steps):
+            with torch.no_grad():
+                dist = model.dist(torch.as_tensor(self.obs, dtype=torch.float32))
+                actions = dist.sample()
+                logp[t] = dist.log_prob(actions).numpy()
+            obs_buf[t], act_buf[t] = self.obs, actions.numpy()
+            next_obs, rewards[t], terminated[t], truncated[t], info = self.envs.step(act_buf[t])
+            done = np.logical_or(terminated[t], truncated[t])
+            successors[t] = next_obs
+            if done.any():  # SAME_STEP autoreset: next_obs already starts a new episode there
+                successors[t][done] = np.stack(info["final_obs"][done])
+            self.running += rewards[t]
+            returns += self.running[done].tolist()
+            self.running[done] = 0.0
+            self.obs = next_obs
+        with torch.no_grad():
+            values = model.value(torch.as_tensor(obs_buf)).numpy()
+            next_values = model.value(torch.as_tensor(successors)).numpy()
+        return Rollout(obs_buf, act_buf, logp, values, rewards, terminated, truncated, next_values, returns)
+
+
+def gae(rewards: np.ndarray, values: np.ndarray, next_values: np.ndarray, terminated: np.ndarray, truncated: np.ndarray,
+        gamma: float, lam: float) -> np.ndarray:
+    """Generalised advantage estimates, shape (n_steps, n_envs) (see the module docstring)."""
+    deltas = rewards + gamma * (1.0 - terminated) * next_values - values
+    ends = np.maximum(terminated, truncated)
+    adv = np.zeros_like(rewards)
+    running = np.zeros(rewards.shape[1])
+    for t in range(len(rewards) - 1, -1, -1):
+        running = deltas[t] + gamma * lam * (1.0 - ends[t]) * running
+        adv[t] = running
+    return adv
+
+
+def set_learning_rate(optimizer: torch.optim.Optimizer, config: PPOConfig, progress: float) -> None:
+    """The step size after a fraction ``progress`` of the run: ``config.lr``, decayed linearly to 0 if ``config.anneal_lr``."""
+    for group in optimizer.param_groups:
+        group["lr"] = config.lr * (1.0 - progress if config.anneal_lr else 1.0)
+
+
+def ppo_update(model: ActorCritic, optimizer: torch.optim.Optimizer, batch: Rollout, rewards: np.ndarray, config: PPOConfig,
+               generator: torch.Generator) -> dict:
+    """A PPO update on ``batch`` with per-transition ``rewards`` (n_steps, n_envs); returns mean losses and the clip fraction."""
+    adv = gae(rewards, batch.values, batch.next_values, batch.terminated, batch.truncated, config.gamma, config.gae_lambda)
+    target = adv + batch.values
+    obs, actions = (torch.as_tensor(x) for x in batch.pairs())
+    old_logp, adv_t, target_t = (torch.as_tensor(x.reshape(-1), dtype=torch.float32) for x in (batch.logp, adv, target))
+    stats = {"policy_loss": [], "value_loss": [], "entropy": [], "clip_fraction": []}
+    for _ in range(config.n_epochs):
+        for idx in torch.randperm(len(actions), generator=generator).split(config.minibatch_size):
+            dist = model.dist(obs[idx])
+            ratio = torch.exp(dist.log_prob(actions[idx]) - old_logp[idx])
+            a = adv_t[idx]
+            a = (a - a.mean()) / (a.std() + 1e-8)
+            policy_loss = -torch.min(ratio * a, ratio.clamp(1 - config.clip, 1 + config.clip) * a).mean()
+            value_loss = (model.value(obs[idx]) - target_t[idx]).pow(2).mean()
+            entropy = dist.entropy().mean()
+            loss = policy_loss + config.vf_coef * value_loss - config.ent_coef * entropy
+            optimizer.zero_grad()
+            loss.backward()
+            nn.utils.clip_grad_norm_(model.parameters(), config.max_grad_norm)
+            optimizer.step()
+            stats["policy_loss"].append(policy_loss.item())
+            stats["value_loss"].append(value_loss.item())
+            stats["entropy"].append(entropy.item())
+            stats["clip_fraction"].append(((ratio - 1).abs() > config.clip).float().mean().item())
+    return {k: float(np.mean(v)) for k, v in stats.items()}
+
+
+def make_vector_env(env_id: str, n_envs: int, max_episode_steps: int | None = None):
+    """``n_envs`` copies of a Gymnasium environment, stepped in this process, in ``SAME_STEP`` autoreset mode."""
+    import gymnasium as gym
+
+    def make():
+        return gym.make(env_id, max_episode_steps=max_episode_steps)
+
+    return gym.vector.SyncVectorEnv([make for _ in range(n_envs)], autoreset_mode=gym.vector.AutoresetMode.SAME_STEP)
+
+
+@dataclass
+class PPOResult:
+    """The trained ``model`` and a per-update ``history`` (environment steps, mean true return of finished episodes, losses)."""
+
+    model: ActorCritic
+    history: list
+
+
+@torch_threads(1)
+def ppo(env_id: str, total_steps: int, seed: int = 0, config: PPOConfig | None = None,
+        reward_fn: Callable[[Rollout], np.ndarray] | None = None, model: ActorCritic | None = None) -> PPOResult:
+    """Train a policy with PPO on ``env_id`` for ``total_steps`` environment steps.
+
+    ``reward_fn(batch) -> rewards (n_steps, n_envs)`` replaces the environment's reward
+    (GAIL passes the discriminator's); by default the environment's own reward is used.
+    """
+    config = config or PPOConfig()
+    torch.manual_seed(seed)
+    generator = torch.Generator().manual_seed(seed)
+    envs = make_vector_env(env_id, config.n_envs)
+    envs.action_space.seed(seed)
+    obs_dim, n_actions = envs.single_observation_space.shape[0], int(envs.single_action_space.n)
+    model = model or ActorCritic(obs_dim, n_actions, config.hidden)
+    optimizer = torch.optim.Adam(model.parameters(), lr=config.lr)
+    collector = Collector(envs, seed)
+    history, steps = [], 0
+    while steps < total_steps:
+        set_learning_rate(optimizer, config, steps / total_steps)
+        batch = collector.collect(model, config.n_steps)
+        steps += batch.n_transitions
+        rewards = batch.env_rewards if reward_fn is None else reward_fn(batch)
+        stats = ppo_update(model, optimizer, batch, rewards, config, generator)
+        history.append({"steps": steps, "return": float(np.mean(batch.episode_returns)) if batch.episode_returns else float("nan"), **stats})
+    envs.close()
+    return PPOResult(model, history)
