@@ -54,6 +54,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bc_tabular.py
 	$(BIN)/python benchmarks/sim_latency.py
 	$(BIN)/python benchmarks/irl_passes.py
+	$(BIN)/python benchmarks/gail_cartpole.py
 
 # Re-resolve the lock from requirements.in (needs the package index).
 lock:

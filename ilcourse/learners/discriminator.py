@@ -101,7 +101,7 @@ class Discriminator(nn.Module):
         self.register_buffer("obs_std", torch.ones(obs_dim))
         self._moments = np.zeros((3, obs_dim))  # count, sum and sum of squares of every state seen
         self.grad_penalty, self.ent_coef = grad_penalty, ent_coef
-        self.optimizer = torch.optim.Adam(self.net.parameters(), lr=lr)
+        self.optimizer = torch.optim.Adam(self.net.parameters(), lr=lr, foreach=True)
 
     def inputs(self, obs, actions) -> torch.Tensor:
         obs = torch.as_tensor(np.asarray(obs, dtype=np.float32))

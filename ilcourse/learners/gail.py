@@ -19,6 +19,7 @@ untrained discriminator says :math:`D = 1/2` everywhere).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -55,7 +56,7 @@ def _training_reward(raw: np.ndarray, r_abs: float, center: bool, normalize: boo
 def gail(env_id: str, expert_obs, expert_actions, total_steps: int, seed: int = 0, *, reward_form: str = "logit", absorbing: bool = True,
          center: bool = False, normalize_reward: bool = True, expert_terminations: int = 0, d_updates: int = 8, d_batch: int = 128,
          frozen: bool = False, bc_epochs: int = 0, config: PPOConfig | None = None, d_lr: float = 3e-4, grad_penalty: float = 0.0, d_ent_coef: float = 0.0,
-         max_episode_steps: int | None = None, stop_return: float | None = None) -> GailResult:
+         max_episode_steps: int | None = None, callback: Callable[[ActorCritic, dict], bool] | None = None) -> GailResult:
     """Imitate the expert pairs ``(expert_obs, expert_actions)`` on ``env_id`` with GAIL.
 
     Parameters
@@ -87,8 +88,9 @@ def gail(env_id: str, expert_obs, expert_actions, total_steps: int, seed: int = 
         Warm-start the policy by behavioural cloning for this many epochs (0: off).
     max_episode_steps : int, optional
         Time limit of the environment (default: its registered one).
-    stop_return : float, optional
-        Stop early once the mean true return of a round reaches this value.
+    callback : callable, optional
+        Called after every round as ``callback(model, row)`` with the round's history row;
+        returning True stops the run (the benchmark uses it to stop at the expert's level).
     """
     expert_obs = np.asarray(expert_obs, dtype=np.float32)
     expert_actions = np.asarray(expert_actions, dtype=np.int64)
@@ -109,7 +111,7 @@ def gail(env_id: str, expert_obs, expert_actions, total_steps: int, seed: int = 
         model.obs_std.copy_(torch.as_tensor(bc.obs_std))
     disc = Discriminator(expert_obs.shape[1], n_actions, config.hidden, lr=d_lr, grad_penalty=grad_penalty, ent_coef=d_ent_coef)
     disc.observe(expert_obs)
-    optimizer = torch.optim.Adam(model.parameters(), lr=config.lr)
+    optimizer = torch.optim.Adam(model.parameters(), lr=config.lr, foreach=True)
     collector = Collector(envs, seed)
     history, steps = [], 0
     while steps < total_steps:
@@ -129,7 +131,7 @@ def gail(env_id: str, expert_obs, expert_actions, total_steps: int, seed: int = 
                "reward_mean": float(raw.mean()), "absorbing_reward": disc.absorbing_reward(reward_form)}
         ppo_update(model, optimizer, batch, reward, config, generator)
         history.append(row)
-        if stop_return is not None and row["return"] >= stop_return:
+        if callback is not None and callback(model, row):
             break
     envs.close()
     return GailResult(model, disc, history)

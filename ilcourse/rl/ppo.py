@@ -88,7 +88,7 @@ class ActorCritic(nn.Module):
         return (obs - self.obs_mean) / self.obs_std
 
     def dist(self, obs: torch.Tensor) -> torch.distributions.Categorical:
-        return torch.distributions.Categorical(logits=self.actor(self._x(obs)))
+        return torch.distributions.Categorical(logits=self.actor(self._x(obs)), validate_args=False)
 
     def value(self, obs: torch.Tensor) -> torch.Tensor:
         return self.critic(self._x(obs)).squeeze(-1)
@@ -240,7 +240,7 @@ def ppo(env_id: str, total_steps: int, seed: int = 0, config: PPOConfig | None =
     envs.action_space.seed(seed)
     obs_dim, n_actions = envs.single_observation_space.shape[0], int(envs.single_action_space.n)
     model = model or ActorCritic(obs_dim, n_actions, config.hidden)
-    optimizer = torch.optim.Adam(model.parameters(), lr=config.lr)
+    optimizer = torch.optim.Adam(model.parameters(), lr=config.lr, foreach=True)
     collector = Collector(envs, seed)
     history, steps = [], 0
     while steps < total_steps:

@@ -1,0 +1,90 @@
+"""Wall-clock to imitate the CartPole expert from one trajectory: ilcourse's GAIL against the `imitation` library's.
+
+Both learn from the same single 500-step expert trajectory and are stopped when the greedy
+policy's mean return over 10 fixed evaluation episodes first reaches 95 % of the expert's
+(475); evaluation time is excluded from both clocks. ilcourse runs its default, unbiased
+set-up (logit reward with absorbing states), under which the frozen-discriminator control
+fails (printed alongside). `imitation` runs its tutorial settings (stable-baselines3 PPO)
+in its own environment, ``benchmarks/.imitation-env`` (created on first use, as for
+``irl_passes.py``). Target: ilcourse reaches the bar at least 10x sooner.
+Run with ``.venv/bin/python benchmarks/gail_cartpole.py``.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+from ilcourse.data import rollout
+from ilcourse.experts.classic_control import expert_demonstrations
+from ilcourse.learners.gail import gail
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from irl_passes import imitation_python  # noqa: E402  (the shared environment builder)
+
+BAR, BUDGET, EVERY, SEEDS = 475.0, 400_000, 4, (0, 1, 2)
+
+
+def greedy_return(model) -> float:
+    return float(rollout(gym.make("CartPole-v1"), model, n_episodes=10, seed=1000).returns().mean())
+
+
+def ilcourse_run(obs, actions, seed: int, frozen: bool = False) -> dict:
+    clock = {"eval": 0.0, "steps": None, "score": None, "rounds": 0}
+
+    def callback(model, row) -> bool:
+        clock["rounds"] += 1
+        if clock["rounds"] % EVERY:
+            return False
+        t = time.perf_counter()
+        clock["score"] = greedy_return(model)
+        clock["eval"] += time.perf_counter() - t
+        if clock["score"] >= BAR:
+            clock["steps"] = row["steps"]
+            return True
+        return False
+
+    start = time.perf_counter()
+    gail("CartPole-v1", obs, actions, BUDGET if not frozen else 40_960, seed=seed, frozen=frozen, callback=callback)
+    return {"steps": clock["steps"], "seconds": time.perf_counter() - start - clock["eval"], "score": clock["score"]}
+
+
+def imitation_run(python: Path, demo, seed: int) -> dict:
+    with tempfile.TemporaryDirectory() as tmp:
+        src, out = Path(tmp) / "demo.npz", Path(tmp) / "out.npz"
+        np.savez(src, obs=demo.observations, acts=demo.actions, terminal=demo.terminated, seed=seed, bar=BAR, budget=BUDGET)
+        subprocess.run([str(python), str(Path(__file__).with_name("_imitation_gail_worker.py")), str(src), str(out)], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        res = np.load(out)
+        steps = int(res["steps"])
+        return {"steps": steps if steps > 0 else None, "seconds": float(res["seconds"])}
+
+
+def main() -> int:
+    python = imitation_python()
+    demo = expert_demonstrations("CartPole-v1", 1, seed=100)[0]
+    obs, actions = demo.states, demo.actions
+    print(f"{'seed':>4}{'ilcourse steps':>16}{'ilcourse s':>12}{'imitation steps':>17}{'imitation s':>13}{'ratio':>8}{'frozen control':>16}")
+    ratios = []
+    for seed in SEEDS:
+        ours = ilcourse_run(obs, actions, seed)
+        control = ilcourse_run(obs, actions, seed, frozen=True)
+        theirs = imitation_run(python, demo, seed) if python is not None else {"steps": None, "seconds": float("nan")}
+        ratio = theirs["seconds"] / ours["seconds"] if ours["steps"] and theirs["steps"] else float("nan")
+        ratios.append(ratio)
+        print(f"{seed:>4}{str(ours['steps']):>16}{ours['seconds']:>12.1f}{str(theirs['steps']):>17}{theirs['seconds']:>13.1f}{ratio:>8.1f}"
+              f"{control['score']:>16.1f}")
+    median = float(np.nanmedian(ratios)) if np.isfinite(ratios).any() else float("nan")
+    ok = median >= 10
+    print(f"median ratio {median:.1f} (target >= 10): {'ok' if ok else 'MISSED'}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
