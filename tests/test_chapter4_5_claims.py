@@ -59,6 +59,7 @@ def test_maxent_finds_one_policy_that_matches_the_expert_from_any_start():
         assert r["residual"] <= 0.01 and r["mismatch"] < 0.01
         assert r["left"] == pytest.approx(0.5, abs=0.01) and r["right"] == pytest.approx(0.5, abs=0.01)
         assert r["max_tv_to_first"] < 0.02
+        assert 0.1 < r["expert_regret"] < 0.3  # "about 0.19": MaxEnt models a noisy expert, not an exactly optimal one
     reward = np.array(run["reward"])
     assert reward[0, 2] == reward.max()  # the goal is the most rewarding cell
     np.testing.assert_allclose(reward, reward[:, ::-1], atol=1e-6)  # and left and right are treated alike

@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import torch
 
-from ..rl.ppo import ActorCritic, Collector, PPOConfig, make_vector_env, ppo_update, set_learning_rate, torch_threads
+from ..rl.ppo import ActorCritic, PPOConfig, ppo_update, set_learning_rate, start_run, torch_threads
 from .discriminator import REWARD_FORMS, Discriminator
 from .neural_bc import fit_neural_bc
 
@@ -99,11 +99,9 @@ def gail(env_id: str, expert_obs, expert_actions, total_steps: int, seed: int = 
     if reward_form not in REWARD_FORMS:
         raise ValueError(f"reward_form must be one of {REWARD_FORMS}, got {reward_form!r}")
     config = config or PPOConfig()
-    torch.manual_seed(seed)
-    rng, generator = np.random.default_rng(seed), torch.Generator().manual_seed(seed)
-    envs = make_vector_env(env_id, config.n_envs, max_episode_steps)
-    n_actions = int(envs.single_action_space.n)
-    model = ActorCritic(expert_obs.shape[1], n_actions, config.hidden)
+    run = start_run(env_id, config, seed, max_episode_steps)
+    envs, model, optimizer, collector, generator = run.envs, run.model, run.optimizer, run.collector, run.generator
+    rng, n_actions = np.random.default_rng(seed), int(envs.single_action_space.n)
     if bc_epochs:
         bc = fit_neural_bc(expert_obs, expert_actions, n_actions, hidden=config.hidden, epochs=bc_epochs, seed=seed)
         model.actor.load_state_dict(bc.net.state_dict())
@@ -111,8 +109,6 @@ def gail(env_id: str, expert_obs, expert_actions, total_steps: int, seed: int = 
         model.obs_std.copy_(torch.as_tensor(bc.obs_std))
     disc = Discriminator(expert_obs.shape[1], n_actions, config.hidden, lr=d_lr, grad_penalty=grad_penalty, ent_coef=d_ent_coef)
     disc.observe(expert_obs)
-    optimizer = torch.optim.Adam(model.parameters(), lr=config.lr, foreach=True)
-    collector = Collector(envs, seed)
     history, steps = [], 0
     while steps < total_steps:
         set_learning_rate(optimizer, config, steps / total_steps)

@@ -218,6 +218,29 @@ def make_vector_env(env_id: str, n_envs: int, max_episode_steps: int | None = No
 
 
 @dataclass
+class Run:
+    """What a training run on a vector environment starts from (shared by :func:`ppo` and GAIL)."""
+
+    envs: object
+    model: ActorCritic
+    optimizer: torch.optim.Optimizer
+    collector: Collector
+    generator: torch.Generator
+
+
+def start_run(env_id: str, config: PPOConfig, seed: int, max_episode_steps: int | None = None, model: ActorCritic | None = None) -> Run:
+    """Seed torch, build the environments, a fresh (or the given) actor-critic, its optimiser and a collector."""
+    torch.manual_seed(seed)
+    generator = torch.Generator().manual_seed(seed)
+    envs = make_vector_env(env_id, config.n_envs, max_episode_steps)
+    envs.action_space.seed(seed)
+    obs_dim, n_actions = envs.single_observation_space.shape[0], int(envs.single_action_space.n)
+    model = model or ActorCritic(obs_dim, n_actions, config.hidden)
+    optimizer = torch.optim.Adam(model.parameters(), lr=config.lr, foreach=True)
+    return Run(envs, model, optimizer, Collector(envs, seed), generator)
+
+
+@dataclass
 class PPOResult:
     """The trained ``model`` and a per-update ``history`` (environment steps, mean true return of finished episodes, losses)."""
 
@@ -234,14 +257,8 @@ def ppo(env_id: str, total_steps: int, seed: int = 0, config: PPOConfig | None =
     (GAIL passes the discriminator's); by default the environment's own reward is used.
     """
     config = config or PPOConfig()
-    torch.manual_seed(seed)
-    generator = torch.Generator().manual_seed(seed)
-    envs = make_vector_env(env_id, config.n_envs)
-    envs.action_space.seed(seed)
-    obs_dim, n_actions = envs.single_observation_space.shape[0], int(envs.single_action_space.n)
-    model = model or ActorCritic(obs_dim, n_actions, config.hidden)
-    optimizer = torch.optim.Adam(model.parameters(), lr=config.lr, foreach=True)
-    collector = Collector(envs, seed)
+    run = start_run(env_id, config, seed, model=model)
+    envs, model, optimizer, collector, generator = run.envs, run.model, run.optimizer, run.collector, run.generator
     history, steps = [], 0
     while steps < total_steps:
         set_learning_rate(optimizer, config, steps / total_steps)

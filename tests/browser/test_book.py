@@ -80,14 +80,15 @@ def test_math_renders_offline(offline_page, book_url, path):
     assert page.locator("mjx-container").count() > 0
 
 
-def quizzes_on(page) -> list[str]:
-    return page.eval_on_selector_all("div[data-shufflequestions]", "els => els.map(e => e.id)")
+def ids_on(page, selector: str) -> list[str]:
+    """The ids of the elements matching ``selector`` (quizzes, simulations) on the page."""
+    return page.eval_on_selector_all(selector, "els => els.map(e => e.id)")
 
 
 @pytest.mark.parametrize("path", PAGES)
 def test_every_quiz_question_gives_right_and_wrong_feedback(offline_page, book_url, path, screenshots):
     page = open_page(offline_page, book_url, path)
-    quiz_ids = quizzes_on(page)
+    quiz_ids = ids_on(page, "div[data-shufflequestions]")
     if not quiz_ids:
         pytest.skip(f"{path} has no quiz")
     for quiz_id in quiz_ids:
@@ -151,14 +152,10 @@ def _check_numeric(wrap, q):
         assert expected in classes.split(), f"{q['question'][:50]}: {value} showed {classes}"
 
 
-def simulations_on(page) -> list[str]:
-    return page.eval_on_selector_all("div.ilsim", "els => els.map(e => e.id)")
-
-
 @pytest.mark.parametrize("path", PAGES)
 def test_every_simulation_control_redraws_the_precomputed_frame(offline_page, book_url, path, screenshots):
     page = open_page(offline_page, book_url, path)
-    sim_ids = simulations_on(page)
+    sim_ids = ids_on(page, "div.ilsim")
     if not sim_ids:
         pytest.skip(f"{path} has no simulation")
     for sim_id in sim_ids:
@@ -196,7 +193,7 @@ def test_every_simulation_control_redraws_the_precomputed_frame(offline_page, bo
 
 def test_the_run_button_plays_simulation_4_to_its_last_iteration(offline_page, book_url):
     page = open_page(offline_page, book_url, "chapters/05_maxent_irl.html")
-    (sim_id,) = [s for s in simulations_on(page) if "maxent" in s]
+    (sim_id,) = [s for s in ids_on(page, "div.ilsim") if "maxent" in s]
     root = page.locator(f"#{sim_id}")
     root.scroll_into_view_if_needed()
     data = json.loads(root.locator("script.ilsim-data").text_content())
