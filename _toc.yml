@@ -8,3 +8,4 @@ chapters:
   - file: chapters/03_smile
   - file: chapters/04_max_margin_irl
   - file: chapters/05_maxent_irl
+  - file: chapters/06_gail

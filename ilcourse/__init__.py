@@ -5,11 +5,11 @@ import it, show its source and run it. ``import ilcourse`` stays light (numpy an
 PyTorch, Gymnasium and cvxpy are imported only by the modules that need them.
 """
 
-from .data import Demonstrations, Trajectory, empirical_feature_expectations, rollout
+from .data import Demonstrations, Trajectory, empirical_feature_expectations, rollout, state_distance
 from .envs import ACTION_NAMES, GridWorld
 from .experts import optimal_expert
 from .learners import behavioral_clone_tabular, dagger, max_margin_irl, maxent_irl, rollout_bc_policy, smile
-from .policies import FunctionPolicy, Policy, TabularPolicy, as_policy, as_policy_matrix, mix_with_uniform
+from .policies import FunctionPolicy, Policy, TabularPolicy, UniformPolicy, as_policy, as_policy_matrix, mix_with_uniform
 from .tabular import (
     PlanningResult,
     TabularMDP,
@@ -36,6 +36,7 @@ __all__ = [
     "TabularMDP",
     "TabularPolicy",
     "Trajectory",
+    "UniformPolicy",
     "as_policy",
     "as_policy_matrix",
     "behavioral_clone_tabular",
@@ -55,6 +56,7 @@ __all__ = [
     "rollout_bc_policy",
     "smile",
     "soft_value_iteration",
+    "state_distance",
     "state_distributions",
     "value_iteration",
 ]

@@ -2,8 +2,10 @@
 
 ``python -m ilcourse reproduce --list``
     list the named experiments with a one-line description;
-``python -m ilcourse reproduce NAME [--seed N] [--json FILE]``
-    run one, print its results as tables, and optionally write them to FILE as JSON;
+``python -m ilcourse reproduce NAME [--seed N] [--jobs J] [--json FILE] [--store]``
+    run one (with J parallel jobs where it has several runs), print its results as tables,
+    and optionally write them to FILE as JSON or store them in the package (the stored
+    results a notebook reads for a sweep too long to re-run there);
 ``python -m ilcourse grade NOTEBOOK... [--timeout S]``
     execute learners' copies of a chapter and print a score table (see :mod:`ilcourse.grading`).
 """
@@ -11,6 +13,7 @@
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import sys
 from typing import Any
@@ -25,7 +28,9 @@ def main(argv: list[str] | None = None) -> int:
     rep.add_argument("name", nargs="?", help="experiment name (see --list)")
     rep.add_argument("--list", action="store_true", help="list the experiments")
     rep.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    rep.add_argument("--jobs", type=int, help="parallel jobs, for experiments made of many runs (joblib; default: the experiment's own)")
     rep.add_argument("--json", metavar="FILE", help="also write the results to FILE as JSON")
+    rep.add_argument("--store", action="store_true", help="also store the results in ilcourse/experiments/results/NAME.json")
     grade = commands.add_parser("grade", help="execute learners' notebooks and print their exercise and quiz scores")
     grade.add_argument("notebooks", nargs="+", metavar="NOTEBOOK")
     grade.add_argument("--timeout", type=int, default=300, help="time limit per cell in seconds (default 300)")
@@ -54,13 +59,19 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
     if args.name not in registry:
         print(f"error: no experiment named {args.name!r}; run 'python -m ilcourse reproduce --list'", file=sys.stderr)
         return 2
-    results = experiments.run(args.name, seed=args.seed)
+    options = {} if args.jobs is None else {"jobs": args.jobs}
+    if options and "jobs" not in inspect.signature(registry[args.name].func).parameters:
+        print(f"error: experiment {args.name!r} is a single run and takes no --jobs", file=sys.stderr)
+        return 2
+    results = experiments.run(args.name, seed=args.seed, **options)
     print(f"# {args.name} (seed {args.seed}): {registry[args.name].description}\n")
     print(format_results(results))
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=2)
         print(f"\nwrote {args.json}")
+    if args.store:
+        print(f"\nstored {experiments.store(args.name, results)}")
     return 0
 
 

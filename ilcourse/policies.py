@@ -148,6 +148,21 @@ class FunctionPolicy:
         return f"FunctionPolicy({getattr(self.fn, '__name__', self.fn)!r})"
 
 
+class UniformPolicy:
+    """Each of ``n_actions`` discrete actions with probability :math:`1/A`, in any state: the random baseline."""
+
+    def __init__(self, n_actions: int) -> None:
+        if n_actions < 1:
+            raise ValueError(f"n_actions must be a positive integer, got {n_actions!r}")
+        self.n_actions = int(n_actions)
+
+    def act(self, obs, rng: np.random.Generator) -> int:
+        return int(rng.integers(self.n_actions))
+
+    def __repr__(self) -> str:
+        return f"UniformPolicy({self.n_actions})"
+
+
 def as_policy(policy, n_actions: int | None = None) -> Policy:
     """Turn a table, a matrix, a :class:`Policy` or a plain function into a :class:`Policy`.
 

@@ -72,3 +72,27 @@ def test_feature_expectation_errors():
         empirical_feature_expectations(Demonstrations([]), np.eye(3), 0.9)
     with pytest.raises(ValueError, match="needs 2 observations"):
         Trajectory(np.array([0]), np.array([0]), np.zeros(1))
+
+
+def test_state_distance_is_zero_for_one_sample_and_measures_a_shift_in_its_units():
+    from ilcourse.data import state_distance
+
+    rng = np.random.default_rng(0)
+    a = rng.normal(size=(500, 2))
+    assert state_distance(a, a, np.ones(2)) == 0.0
+    shifted = a + np.array([3.0, 0.0])  # W1 of a pure shift is the shift: (3 / 1.5 + 0) / 2 dimensions
+    assert state_distance(shifted, a, np.array([1.5, 1.0])) == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="same d"):
+        state_distance(a, a[:, :1], np.ones(2))
+    with pytest.raises(ValueError, match="scale must be 2 positive numbers"):
+        state_distance(a, a, np.array([1.0, 0.0]))
+
+
+def test_the_uniform_policy_draws_every_action_equally_often():
+    from ilcourse import UniformPolicy
+
+    rng = np.random.default_rng(0)
+    counts = np.bincount([UniformPolicy(3).act(None, rng) for _ in range(3000)], minlength=3)
+    assert np.all(np.abs(counts - 1000) < 100)
+    with pytest.raises(ValueError, match="n_actions must be a positive integer"):
+        UniformPolicy(0)

@@ -111,3 +111,22 @@ def test_soft_value_iteration_exercise_needs_a_stable_log_sum_exp():
     with np.errstate(over="ignore"):
         report = check("soft_value_iteration", naive)
     assert [r.name for r in report.results if not r.passed] == ["large rewards"]
+
+
+def test_gail_exercise_needs_the_expert_labelled_one_and_a_stable_softplus():
+    def stable(expert_logits, learner_logits):
+        return np.logaddexp(0, -expert_logits).mean() + np.logaddexp(0, learner_logits).mean(), np.logaddexp(0, learner_logits)
+
+    def naive(expert_logits, learner_logits):
+        d_e, d_l = 1 / (1 + np.exp(-expert_logits)), 1 / (1 + np.exp(-learner_logits))
+        return -np.log(d_e).mean() - np.log(1 - d_l).mean(), -np.log(1 - d_l)
+
+    def learner_labelled_one(expert_logits, learner_logits):  # D = P(learner): Ho & Ermon's convention, not the course's
+        return np.logaddexp(0, expert_logits).mean() + np.logaddexp(0, -learner_logits).mean(), np.logaddexp(0, -learner_logits)
+
+    assert check("gail_loss_and_reward", stable).status == "passed"
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        failed = [r.name for r in check("gail_loss_and_reward", naive).results if not r.passed]
+    assert failed == ["a confident discriminator (logits of size 40)", "logits of size 800"]
+    swapped = check("gail_loss_and_reward", learner_labelled_one)
+    assert "a discriminator that is right (expert logits high, learner's low)" in [r.name for r in swapped.results if not r.passed]

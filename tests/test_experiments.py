@@ -82,3 +82,16 @@ def test_cli_lists_runs_and_writes_json(tmp_path, capsys):
 def test_python_dash_m_entry_point():
     proc = subprocess.run([sys.executable, "-m", "ilcourse", "reproduce", "--list"], capture_output=True, text=True, check=True)
     assert "distribution-shift" in proc.stdout
+
+
+def test_options_reach_the_experiment_and_stored_results_round_trip(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(experiments, "RESULTS", tmp_path / "results")
+    with pytest.raises(FileNotFoundError, match="reproduce reward-gaming --store"):
+        experiments.stored("reward-gaming")
+    assert main(["reproduce", "reward-gaming", "--store"]) == 0
+    assert "stored" in capsys.readouterr().out
+    assert experiments.stored("reward-gaming") == json.loads(json.dumps(experiments.run("reward-gaming")))
+    with pytest.raises(TypeError, match="takes no option jobs"):
+        experiments.run("reward-gaming", jobs=2)
+    assert main(["reproduce", "reward-gaming", "--jobs", "2"]) == 2
+    assert "takes no --jobs" in capsys.readouterr().err

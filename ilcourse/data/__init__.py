@@ -1,7 +1,8 @@
 """Trajectories, demonstration datasets, rollouts and feature expectations."""
 
+from .distance import state_distance
 from .features import empirical_feature_expectations
 from .rollout import rollout
 from .trajectory import Demonstrations, Trajectory
 
-__all__ = ["Demonstrations", "Trajectory", "empirical_feature_expectations", "rollout"]
+__all__ = ["Demonstrations", "Trajectory", "empirical_feature_expectations", "rollout", "state_distance"]

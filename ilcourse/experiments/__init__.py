@@ -1,22 +1,28 @@
 """Named experiments: the one path from an algorithm to a number the course publishes.
 
-Each experiment is a function ``f(seed: int) -> dict`` registered under a name with
+Each experiment is a function ``f(seed: int, ...) -> dict`` registered under a name with
 :func:`experiment`. It returns plain JSON-able data (numbers, strings, lists and dicts;
 its docstring documents the keys). Notebooks, tests and benchmarks call :func:`run`;
-instructors call ``python -m ilcourse reproduce NAME``.
+instructors call ``python -m ilcourse reproduce NAME``. Experiments too long for a
+notebook (a sweep over many seeds) are run once with ``reproduce NAME --store`` and their
+results kept in ``ilcourse/experiments/results/NAME.json``, which :func:`stored` reads.
 """
 
 from __future__ import annotations
 
 import importlib
 import inspect
+import json
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 # Modules that define experiments, one per chapter; listed here so that the registry is
 # complete without importing heavy modules until they are needed.
-MODULES = ("ch00_demonstrations", "ch01_behavioral_cloning", "ch02_dagger", "ch03_smile", "ch04_max_margin_irl", "ch05_maxent_irl")
+MODULES = ("ch00_demonstrations", "ch01_behavioral_cloning", "ch02_dagger", "ch03_smile", "ch04_max_margin_irl", "ch05_maxent_irl",
+           "ch06_gail")
+RESULTS = Path(__file__).parent / "results"
 
 
 @dataclass(frozen=True)
@@ -57,9 +63,29 @@ def registry() -> dict[str, Experiment]:
     return dict(sorted(_REGISTRY.items(), key=lambda item: (item[1].chapter, item[0])))
 
 
-def run(name: str, seed: int = 0) -> dict[str, Any]:
-    """Run the experiment ``name`` with ``seed`` and return its results."""
+def run(name: str, seed: int = 0, **options: Any) -> dict[str, Any]:
+    """Run the experiment ``name`` with ``seed`` (and any of its keyword ``options``) and return its results."""
     experiments = registry()
     if name not in experiments:
         raise KeyError(f"no experiment named {name!r}; known: {', '.join(experiments)}")
-    return experiments[name].func(seed=seed)
+    accepted = inspect.signature(experiments[name].func).parameters
+    unknown = sorted(set(options) - set(accepted))
+    if unknown:
+        raise TypeError(f"experiment {name!r} takes no option {', '.join(unknown)}; it takes {', '.join(accepted)}")
+    return experiments[name].func(seed=seed, **options)
+
+
+def stored(name: str) -> dict[str, Any]:
+    """The stored results of ``name``, written by ``python -m ilcourse reproduce NAME --store``."""
+    path = RESULTS / f"{name}.json"
+    if not path.exists():
+        raise FileNotFoundError(f"no stored results for {name!r} at {path}; run 'python -m ilcourse reproduce {name} --store'")
+    return json.loads(path.read_text())
+
+
+def store(name: str, results: dict[str, Any]) -> Path:
+    """Write ``results`` as the stored results of ``name`` and return the file's path."""
+    RESULTS.mkdir(exist_ok=True)
+    path = RESULTS / f"{name}.json"
+    path.write_text(json.dumps(results, indent=1) + "\n")
+    return path

@@ -150,7 +150,8 @@ class Discriminator(nn.Module):
         ``expert`` and ``learner`` are ``(obs, actions)`` arrays; ``absorbing`` counts the
         absorbing-state samples of each side (one per terminated episode). Accuracy is
         measured on all of them after the updates: the share of expert samples with
-        :math:`D > 1/2` and of learner samples with :math:`D < 1/2`.
+        :math:`D > 1/2` and of learner samples with :math:`D < 1/2`, a tie :math:`D = 1/2`
+        counting one half (a coin flip), so an untrained discriminator scores 0.5 on both sides.
         """
         x_e = torch.cat([self.inputs(*expert), self.absorbing_inputs(absorbing[0])])
         x_l = torch.cat([self.inputs(*learner), self.absorbing_inputs(absorbing[1])])
@@ -174,6 +175,7 @@ class Discriminator(nn.Module):
             self.optimizer.step()
             losses.append(loss.item())
         with torch.no_grad():
-            acc_e = float((self.net(x_e).squeeze(-1) > 0).float().mean())
-            acc_l = float((self.net(x_l).squeeze(-1) < 0).float().mean())
+            f_e, f_l = self.net(x_e).squeeze(-1), self.net(x_l).squeeze(-1)
+            acc_e = float(((f_e > 0).float() + 0.5 * (f_e == 0).float()).mean())
+            acc_l = float(((f_l < 0).float() + 0.5 * (f_l == 0).float()).mean())
         return {"d_loss": float(np.mean(losses)) if losses else float("nan"), "d_acc_expert": acc_e, "d_acc_learner": acc_l}

@@ -25,6 +25,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import torch
 
+from ..data import state_distance
 from ..rl.ppo import ActorCritic, PPOConfig, ppo_update, set_learning_rate, start_run, torch_threads
 from .discriminator import REWARD_FORMS, Discriminator
 from .neural_bc import fit_neural_bc
@@ -36,8 +37,10 @@ class GailResult:
 
     Each history row: ``steps`` (environment steps so far), ``return`` (mean true return
     of the episodes that ended in the round, NaN if none did), ``d_loss``,
-    ``d_acc_expert``, ``d_acc_learner``, and ``reward_mean`` and ``absorbing_reward`` (the
-    discriminator's, before any centring or scaling).
+    ``d_acc_expert``, ``d_acc_learner``, ``reward_mean`` and ``absorbing_reward`` (the
+    discriminator's, before any centring or scaling), and ``state_distance``
+    (:func:`~ilcourse.data.state_distance` from the round's states to the expert's, in units of
+    the spread of the expert's and the first round's states, fixed for the whole run).
     """
 
     model: ActorCritic
@@ -116,6 +119,8 @@ def gail(env_id: str, expert_obs, expert_actions, total_steps: int, seed: int = 
         steps += batch.n_transitions
         obs, actions = batch.pairs()
         disc.observe(obs)
+        if not history:  # the unit of the state distance: fixed by the expert's and the untrained policy's states
+            unit = np.maximum(np.concatenate([expert_obs, obs]).std(axis=0), 1e-6)
         d_stats = disc.update((expert_obs, expert_actions), (obs, actions), 0 if frozen else d_updates, d_batch, rng,
                               absorbing=(expert_terminations, int(batch.terminated.sum())) if absorbing else (0, 0))
         raw = disc.reward(obs, actions, reward_form).reshape(batch.actions.shape)
@@ -124,7 +129,8 @@ def gail(env_id: str, expert_obs, expert_actions, total_steps: int, seed: int = 
             batch = replace(batch, terminated=np.zeros_like(batch.terminated), truncated=np.maximum(batch.truncated, batch.terminated),
                             next_values=np.where(batch.terminated > 0, r_abs / (1 - config.gamma), batch.next_values))
         row = {"steps": steps, "return": float(np.mean(batch.episode_returns)) if batch.episode_returns else float("nan"), **d_stats,
-               "reward_mean": float(raw.mean()), "absorbing_reward": disc.absorbing_reward(reward_form)}
+               "reward_mean": float(raw.mean()), "absorbing_reward": disc.absorbing_reward(reward_form),
+               "state_distance": state_distance(obs, expert_obs, unit)}
         ppo_update(model, optimizer, batch, reward, config, generator)
         history.append(row)
         if callback is not None and callback(model, row):
