@@ -78,11 +78,11 @@ def main() -> int:
         theirs = imitation_run(python, demo, seed) if python is not None else {"steps": None, "seconds": float("nan")}
         ratio = theirs["seconds"] / ours["seconds"] if ours["steps"] and theirs["steps"] else float("nan")
         ratios.append(ratio)
-        print(f"{seed:>4}{str(ours['steps']):>16}{ours['seconds']:>12.1f}{str(theirs['steps']):>17}{theirs['seconds']:>13.1f}{ratio:>8.1f}"
+        print(f"{seed:>4}{str(ours['steps']):>16}{ours['seconds']:>12.1f}{str(theirs['steps']):>17}{theirs['seconds']:>13.1f}{ratio:>8.2f}"
               f"{control['score']:>16.1f}")
     median = float(np.nanmedian(ratios)) if np.isfinite(ratios).any() else float("nan")
     ok = median >= 10
-    print(f"median ratio {median:.1f} (target >= 10): {'ok' if ok else 'MISSED'}")
+    print(f"median ratio {median:.2f} (target >= 10): {'ok' if ok else 'MISSED'}")
     return 0 if ok else 1
 
 
