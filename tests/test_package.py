@@ -1,6 +1,7 @@
 """Package-level promises: a light import, the public names, and notebooks that are source."""
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -37,7 +38,7 @@ def test_notebooks_are_committed_executed_and_import_the_package():
         code = [c for c in nb["cells"] if c["cell_type"] == "code" and "".join(c["source"]).strip()]
         assert all(c["execution_count"] is not None for c in code), f"{nb_path.name}: unexecuted cells"
         assert not any(o["output_type"] == "error" for c in code for o in c["outputs"]), f"{nb_path.name}: stored error"
-        assert any("import ilcourse" in "".join(c["source"]) for c in code), nb_path.name
+        assert any(re.search(r"^\s*(import ilcourse|from ilcourse[ .])", "".join(c["source"]), re.M) for c in code), f"{nb_path.name}: no import of ilcourse"
         assert any("show_quiz(" in "".join(c["source"]) for c in code), f"{nb_path.name}: no quiz"
         assert nb["metadata"]["kernelspec"]["name"] == "python3"
 

@@ -86,9 +86,9 @@ def one_run(env_id: str, n_trajectories: int, seed: int, total_steps: int = GAIL
     over the evaluation episodes), ``bc_distance`` and ``gail_distance`` (state distance to
     the expert's evaluation states), ``gail_seconds``.
     """
+    from .._torch import torch_threads
     from ..learners.gail import gail
     from ..learners.neural_bc import fit_neural_bc
-    from ..rl.ppo import torch_threads
 
     reference = scale(env_id)
     obs, actions, terminations = demonstrations(env_id, n_trajectories, seed)

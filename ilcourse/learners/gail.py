@@ -25,8 +25,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 import torch
 
+from .._torch import torch_threads
 from ..data import state_distance
-from ..rl.ppo import ActorCritic, PPOConfig, ppo_update, set_learning_rate, start_run, torch_threads
+from ..rl.ppo import ActorCritic, PPOConfig, ppo_update, set_learning_rate, start_run
 from .discriminator import REWARD_FORMS, Discriminator
 from .neural_bc import fit_neural_bc
 

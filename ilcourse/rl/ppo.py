@@ -31,14 +31,14 @@ is plain RL; GAIL replaces it by the discriminator's reward.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 import torch
 from torch import nn
 
+from .._torch import torch_threads
 from ..learners.neural_bc import mlp
 
 
@@ -59,17 +59,6 @@ class PPOConfig:
     max_grad_norm: float = 0.5
     hidden: tuple[int, ...] = (64, 64)
     anneal_lr: bool = True  # decay the step size linearly to 0 over the run: a steadier final policy
-
-
-@contextmanager
-def torch_threads(n: int) -> Iterator[None]:
-    """Run the block (or the decorated function) with ``n`` torch threads, then restore the setting; one is fastest for small networks."""
-    previous = torch.get_num_threads()
-    torch.set_num_threads(n)
-    try:
-        yield
-    finally:
-        torch.set_num_threads(previous)
 
 
 class ActorCritic(nn.Module):

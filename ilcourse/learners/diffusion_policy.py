@@ -1,0 +1,241 @@
+"""Diffusion Policy (chapter 8; Chi et al. 2023): a denoising diffusion model over action chunks.
+
+Forward (noising) process, with the squared-cosine schedule of Nichol & Dhariwal (2021):
+
+.. math::
+    q(x_k \\mid x_0) = \\mathcal N\\big(\\sqrt{\\bar\\alpha_k}\\, x_0,\\; (1 - \\bar\\alpha_k) I\\big), \\qquad
+    \\bar\\alpha_k = \\frac{f(k)}{f(0)}, \\quad f(k) = \\cos^2\\Big(\\frac{k/K + s}{1 + s}\\frac{\\pi}{2}\\Big),
+
+with :math:`\\beta_k = 1 - \\bar\\alpha_k / \\bar\\alpha_{k-1}` and :math:`x_0` an action chunk
+of shape (H, A) (prediction horizon :math:`H = 16`). A network
+:math:`\\epsilon_\\theta(x_k, k, o)` conditioned on the last :math:`T_o = 2` observations
+learns to predict the noise, by minimising :math:`\\|\\epsilon - \\epsilon_\\theta(\\sqrt{\\bar\\alpha_k}x_0 + \\sqrt{1-\\bar\\alpha_k}\\,\\epsilon, k, o)\\|^2`
+over :math:`K = 100` noise levels. Sampling starts from :math:`x_K \\sim \\mathcal N(0, I)` and
+denoises, either with every DDPM step (:func:`ddpm_step`) or with a few deterministic DDIM
+steps (:func:`ddim_step`, Song et al. 2021). The policy executes the first 8 actions of each
+sampled chunk and then samples again (receding horizon).
+
+Shapes: observations (B, T_o, D_obs) → chunk (B, H, D_action).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+from torch import nn
+
+from .._torch import torch_threads
+
+
+def cosine_schedule(K: int = 100, s: float = 0.008, max_beta: float = 0.999) -> tuple[np.ndarray, np.ndarray]:
+    """The squared-cosine noise schedule: ``betas`` (K,) and ``alpha_bar`` (K,) for noise levels k = 1..K.
+
+    ``alpha_bar[k - 1]`` is :math:`\\bar\\alpha_k`: close to 1 at k = 1 (almost no noise) and
+    close to 0 at k = K (almost pure noise).
+    """
+    if K < 1:
+        raise ValueError(f"K must be a positive integer, got {K!r}")
+    f = np.cos((np.arange(K + 1) / K + s) / (1 + s) * np.pi / 2) ** 2
+    betas = np.minimum(1 - f[1:] / f[:-1], max_beta)
+    return betas, np.cumprod(1 - betas)
+
+
+def q_sample(x0, k, noise, alpha_bar):
+    """:math:`x_k = \\sqrt{\\bar\\alpha_k}\\, x_0 + \\sqrt{1 - \\bar\\alpha_k}\\, \\epsilon` for levels ``k`` (1-based, one per sample)."""
+    ab = _per_sample(alpha_bar, k, x0)
+    return ab.sqrt() * x0 + (1 - ab).sqrt() * noise if isinstance(x0, torch.Tensor) else np.sqrt(ab) * x0 + np.sqrt(1 - ab) * noise
+
+
+def predicted_x0(x_k, k: int, eps_hat, alpha_bar, clip: float | None = None):
+    """The clean sample implied by a noise prediction, :math:`\\hat x_0 = (x_k - \\sqrt{1 - \\bar\\alpha_k}\\,\\hat\\epsilon) / \\sqrt{\\bar\\alpha_k}`.
+
+    At high noise :math:`\\sqrt{\\bar\\alpha_k}` is tiny (0.003 at k = K), so any error in
+    :math:`\\hat\\epsilon` is amplified; ``clip`` bounds :math:`\\hat x_0` to [-clip, clip], the
+    range of the data (as the ``clip_sample`` option of Diffusion Policy's schedulers does).
+    """
+    ab = float(alpha_bar[k - 1])
+    x0 = (x_k - math.sqrt(1 - ab) * eps_hat) / math.sqrt(ab)
+    if clip is None:
+        return x0
+    return x0.clamp(-clip, clip) if isinstance(x0, torch.Tensor) else np.clip(x0, -clip, clip)
+
+
+def ddpm_step(x_k, k: int, eps_hat, betas, alpha_bar, noise, clip: float | None = None):
+    """One reverse step :math:`x_k \\to x_{k-1}` of DDPM (Ho et al. 2020), for one level ``k`` (1-based).
+
+    The step samples the posterior :math:`q(x_{k-1} \\mid x_k, \\hat x_0)`:
+
+    .. math::
+        x_{k-1} = \\frac{\\sqrt{\\bar\\alpha_{k-1}}\\,\\beta_k}{1 - \\bar\\alpha_k}\\,\\hat x_0
+        + \\frac{\\sqrt{\\alpha_k}\\,(1 - \\bar\\alpha_{k-1})}{1 - \\bar\\alpha_k}\\,x_k + \\sqrt{\\tilde\\beta_k}\\, z, \\qquad
+        \\tilde\\beta_k = \\frac{1 - \\bar\\alpha_{k-1}}{1 - \\bar\\alpha_k}\\beta_k,
+
+    with :math:`\\hat x_0` from :func:`predicted_x0`. Unclipped, the mean equals the familiar
+    :math:`\\frac{1}{\\sqrt{\\alpha_k}}\\big(x_k - \\frac{\\beta_k}{\\sqrt{1 - \\bar\\alpha_k}}\\hat\\epsilon\\big)`. No
+    noise is added at the last step (k = 1).
+    """
+    beta, ab = float(betas[k - 1]), float(alpha_bar[k - 1])
+    ab_prev = float(alpha_bar[k - 2]) if k > 1 else 1.0
+    x0 = predicted_x0(x_k, k, eps_hat, alpha_bar, clip)
+    mean = math.sqrt(ab_prev) * beta / (1 - ab) * x0 + math.sqrt(1 - beta) * (1 - ab_prev) / (1 - ab) * x_k
+    return mean + math.sqrt((1 - ab_prev) / (1 - ab) * beta) * noise if k > 1 else mean
+
+
+def ddim_step(x_k, k: int, k_prev: int, eps_hat, alpha_bar, clip: float | None = None):
+    """One deterministic DDIM step (Song et al. 2021) from level ``k`` to ``k_prev`` < k (0 means the clean sample).
+
+    .. math::
+        x_{k'} = \\sqrt{\\bar\\alpha_{k'}}\\,\\hat x_0 + \\sqrt{1 - \\bar\\alpha_{k'}}\\,\\hat\\epsilon_0, \\qquad
+        \\hat\\epsilon_0 = \\frac{x_k - \\sqrt{\\bar\\alpha_k}\\,\\hat x_0}{\\sqrt{1 - \\bar\\alpha_k}},
+
+    with :math:`\\hat x_0` from :func:`predicted_x0` (the noise is re-derived from the clipped
+    :math:`\\hat x_0`, so both stay consistent with :math:`x_k`).
+    """
+    ab = float(alpha_bar[k - 1])
+    ab_prev = float(alpha_bar[k_prev - 1]) if k_prev > 0 else 1.0
+    x0 = predicted_x0(x_k, k, eps_hat, alpha_bar, clip)
+    eps = (x_k - math.sqrt(ab) * x0) / math.sqrt(1 - ab)
+    return math.sqrt(ab_prev) * x0 + math.sqrt(1 - ab_prev) * eps
+
+
+def _per_sample(values, k, like):
+    """``values[k - 1]`` shaped to broadcast against ``like`` (B, ...)."""
+    if isinstance(like, torch.Tensor):
+        v = torch.as_tensor(np.asarray(values), dtype=like.dtype)[torch.as_tensor(k) - 1]
+        return v.reshape(-1, *([1] * (like.dim() - 1)))
+    v = np.asarray(values)[np.asarray(k) - 1]
+    return np.reshape(v, (-1,) + (1,) * (np.ndim(like) - 1))
+
+
+def timestep_embedding(k: torch.Tensor, dim: int = 32) -> torch.Tensor:
+    """Sinusoidal embedding of the noise level (B,) → (B, dim), as in Transformers and DDPM."""
+    freqs = torch.exp(-math.log(1000.0) * torch.arange(dim // 2, dtype=torch.float32) / (dim // 2))
+    angles = k.float()[:, None] * freqs[None]
+    return torch.cat([angles.sin(), angles.cos()], dim=1)
+
+
+class FiLMBlock(nn.Module):
+    """A residual MLP block whose features are scaled and shifted by the conditioning (FiLM, as in Diffusion Policy's U-Net)."""
+
+    def __init__(self, width: int, cond_width: int) -> None:
+        super().__init__()
+        self.norm, self.mlp = nn.LayerNorm(width), nn.Sequential(nn.Linear(width, width), nn.Mish(), nn.Linear(width, width))
+        self.film = nn.Linear(cond_width, 2 * width)
+
+    def forward(self, h: torch.Tensor, c: torch.Tensor) -> torch.Tensor:
+        scale, shift = self.film(c).chunk(2, dim=-1)
+        return h + self.mlp(self.norm(h) * (1 + scale) + shift)
+
+
+class NoiseNet(nn.Module):
+    """:math:`\\epsilon_\\theta(x_k, k, o)`: residual FiLM blocks over the flattened noisy chunk, conditioned on the level's embedding and the observations."""
+
+    def __init__(self, horizon: int, action_dim: int, cond_dim: int, hidden: int = 256, emb: int = 32, blocks: int = 3) -> None:
+        super().__init__()
+        self.horizon, self.action_dim, self.emb = horizon, action_dim, emb
+        self.cond = nn.Sequential(nn.Linear(cond_dim + emb, hidden), nn.Mish(), nn.Linear(hidden, hidden))
+        self.inp, self.out = nn.Linear(horizon * action_dim, hidden), nn.Linear(hidden, horizon * action_dim)
+        self.blocks = nn.ModuleList(FiLMBlock(hidden, hidden) for _ in range(blocks))
+
+    def forward(self, x_k: torch.Tensor, k: torch.Tensor, cond: torch.Tensor) -> torch.Tensor:
+        c = self.cond(torch.cat([cond.flatten(1), timestep_embedding(k, self.emb)], dim=1))
+        h = self.inp(x_k.flatten(1))
+        for block in self.blocks:
+            h = block(h, c)
+        return self.out(h).view(-1, self.horizon, self.action_dim)
+
+
+@dataclass
+class DiffusionPolicy:
+    """A trained diffusion policy: the EMA noise network, the schedule and the observation scaling.
+
+    :meth:`sample` draws action chunks (B, H, A) for observation windows (B, T_o, D_obs).
+    """
+
+    net: NoiseNet
+    betas: np.ndarray
+    alpha_bar: np.ndarray
+    obs_mean: np.ndarray
+    obs_std: np.ndarray
+    history: dict = field(default_factory=dict)
+
+    @property
+    def K(self) -> int:
+        return len(self.betas)
+
+    def sample(self, obs_windows, rng: np.random.Generator, n_steps: int | None = None) -> np.ndarray:
+        """Action chunks for a batch of observation windows, by DDPM (``n_steps=None``: all K steps) or DDIM with ``n_steps`` steps."""
+        cond = torch.as_tensor((np.asarray(obs_windows, dtype=np.float32) - self.obs_mean) / self.obs_std)
+        if cond.dim() != 3:
+            raise ValueError(f"obs_windows must be (B, T_o, D_obs), got shape {tuple(cond.shape)}")
+        shape = (len(cond), self.net.horizon, self.net.action_dim)
+        x = torch.as_tensor(rng.standard_normal(shape), dtype=torch.float32)
+        levels = list(range(self.K, 0, -1)) if n_steps is None else _strided_levels(self.K, n_steps)
+        with torch.no_grad():
+            for i, k in enumerate(levels):
+                eps = self.net(x, torch.full((len(x),), k), cond)
+                if n_steps is None:
+                    z = torch.as_tensor(rng.standard_normal(shape), dtype=torch.float32)
+                    x = ddpm_step(x, k, eps, self.betas, self.alpha_bar, z, clip=1.0)
+                else:
+                    x = ddim_step(x, k, levels[i + 1] if i + 1 < len(levels) else 0, eps, self.alpha_bar, clip=1.0)
+        return x.clamp(-1, 1).numpy()
+
+
+def _strided_levels(K: int, n_steps: int) -> list[int]:
+    """``n_steps`` levels from K down to 1, evenly spaced (DDIM's sub-sequence)."""
+    if not 1 <= n_steps <= K:
+        raise ValueError(f"n_steps must be between 1 and K = {K}, got {n_steps!r}")
+    return sorted({int(round(v)) for v in np.linspace(K, 1, n_steps)}, reverse=True)
+
+
+@torch_threads(1)
+def fit_diffusion_policy(obs_windows, chunks, K: int = 100, hidden: int = 256, steps: int = 3000, batch_size: int = 256,
+                         lr: float = 1e-3, ema_decay: float = 0.995, seed: int = 0) -> DiffusionPolicy:
+    """Train the noise network on (observation window, action chunk) pairs by the ε-prediction loss, with an EMA of the weights.
+
+    Parameters
+    ----------
+    obs_windows : array-like, shape (m, T_o, D_obs)
+    chunks : array-like, shape (m, H, D_action), actions in [-1, 1]
+    K : int
+        Number of noise levels.
+    steps, batch_size, lr : training settings (AdamW, cosine-decayed step size).
+    ema_decay : float
+        The sampling network is the exponential moving average of the trained weights.
+    """
+    obs_windows, chunks = np.asarray(obs_windows, dtype=np.float32), np.asarray(chunks, dtype=np.float32)
+    if obs_windows.ndim != 3 or chunks.ndim != 3 or len(obs_windows) != len(chunks):
+        raise ValueError(f"obs_windows must be (m, T_o, D_obs) and chunks (m, H, D_action), got {obs_windows.shape} and {chunks.shape}")
+    if np.abs(chunks).max() > 1 + 1e-6:
+        raise ValueError("chunks must hold actions scaled to [-1, 1]")
+    torch.manual_seed(seed)
+    gen = np.random.default_rng(seed)
+    mean, std = obs_windows.reshape(-1, obs_windows.shape[2]).mean(0), obs_windows.reshape(-1, obs_windows.shape[2]).std(0) + 1e-6
+    cond_all = torch.as_tensor((obs_windows - mean) / std)
+    x0_all = torch.as_tensor(chunks)
+    betas, alpha_bar = cosine_schedule(K)
+    net = NoiseNet(chunks.shape[1], chunks.shape[2], obs_windows.shape[1] * obs_windows.shape[2], hidden)
+    ema = copy.deepcopy(net).requires_grad_(False)
+    opt = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=1e-6)
+    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, steps)
+    losses = []
+    for _ in range(steps):
+        idx = torch.as_tensor(gen.integers(0, len(x0_all), batch_size))
+        x0, cond = x0_all[idx], cond_all[idx]
+        k = torch.as_tensor(gen.integers(1, K + 1, batch_size))
+        noise = torch.randn_like(x0)
+        loss = ((net(q_sample(x0, k, noise, alpha_bar), k, cond) - noise) ** 2).mean()
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        sched.step()
+        with torch.no_grad():
+            for p_ema, p in zip(ema.parameters(), net.parameters(), strict=True):
+                p_ema.lerp_(p, 1 - ema_decay)
+        losses.append(loss.item())
+    return DiffusionPolicy(ema, betas, alpha_bar, mean, std, history={"loss": losses})

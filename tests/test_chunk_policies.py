@@ -1,0 +1,131 @@
+"""Chapter 8's pieces: the obstacle task and its bimodal expert, the DDPM schedule and steps, ACT's KL and temporal ensembling."""
+
+import numpy as np
+import pytest
+import torch
+
+from ilcourse.envs.obstacle import ObstacleEnv, ObstacleSpec
+from ilcourse.experts.obstacle import obstacle_action, obstacle_demonstrations
+from ilcourse.learners.act import kl_to_standard_normal
+from ilcourse.learners.action_chunks import chunk_dataset, ensemble_weights, run_chunk_policy, side_taken
+from ilcourse.learners.diffusion_policy import cosine_schedule, ddim_step, ddpm_step, q_sample
+
+
+def test_the_expert_goes_around_on_both_sides_and_always_arrives():
+    demos, sides = obstacle_demonstrations(200, seed=0)
+    assert 0.4 < np.mean(sides == 1) < 0.6
+    assert all(t.rewards.sum() == 1 and t.terminated for t in demos)
+    assert all(side_taken(t.states) == s for t, s in zip(demos, sides, strict=True))
+    spec = ObstacleSpec()
+    assert all(np.min(np.linalg.norm(t.states - np.array(spec.obstacle), axis=1)) > spec.radius + 0.1 for t in demos)
+    with pytest.raises(ValueError, match="side must be -1"):
+        obstacle_action(np.zeros(2), side=0)
+
+
+def test_driving_straight_up_hits_the_obstacle():
+    env = ObstacleEnv()
+    env.reset(seed=0, options={"start": (0.0, -1.0)})
+    done, info = False, {}
+    while not done:
+        _, reward, terminated, truncated, info = env.step(np.array([0.0, 1.0]))
+        done = terminated or truncated
+    assert info["collision"] and not info["success"] and reward == 0
+    with pytest.raises(ValueError, match="action must be 2 finite numbers"):
+        env.step(np.array([np.nan, 0.0]))
+    with pytest.raises(ValueError, match="must be a free position"):
+        env.reset(options={"start": (0.0, 0.0)})
+
+
+def test_chunks_pad_with_the_first_observation_and_the_last_action():
+    demos, _ = obstacle_demonstrations(3, seed=1)
+    windows, chunks = chunk_dataset(demos, obs_horizon=2, pred_horizon=16)
+    first = demos[0]
+    assert windows.shape == (demos.n_pairs, 2, 2) and chunks.shape == (demos.n_pairs, 16, 2)
+    np.testing.assert_array_equal(windows[0], [first.states[0], first.states[0]])
+    np.testing.assert_array_equal(windows[1], first.states[:2])
+    last = len(first) - 1
+    np.testing.assert_array_equal(chunks[last], np.repeat(first.actions[-1:], 16, axis=0))
+
+
+def test_the_cosine_schedule_runs_from_almost_no_noise_to_almost_pure_noise():
+    betas, alpha_bar = cosine_schedule(100)
+    assert alpha_bar[0] > 0.999 and alpha_bar[-1] < 1e-4
+    assert np.all(np.diff(alpha_bar) < 0) and np.all((betas > 0) & (betas <= 0.999))
+    np.testing.assert_allclose(alpha_bar, np.cumprod(1 - betas))
+    with pytest.raises(ValueError, match="K must be a positive integer"):
+        cosine_schedule(0)
+
+
+def test_the_closed_form_of_q_matches_iterated_noising():
+    rng = np.random.default_rng(0)
+    betas, alpha_bar = cosine_schedule(100)
+    x0 = np.array([0.8, -0.5])
+    x = np.tile(x0, (20_000, 1))
+    for k in range(1, 41):  # x_k = sqrt(1 - beta_k) x_{k-1} + sqrt(beta_k) eps, forty times
+        x = np.sqrt(1 - betas[k - 1]) * x + np.sqrt(betas[k - 1]) * rng.standard_normal(x.shape)
+    closed = q_sample(np.tile(x0, (20_000, 1)), np.full(20_000, 40), rng.standard_normal((20_000, 2)), alpha_bar)
+    np.testing.assert_allclose(x.mean(0), np.sqrt(alpha_bar[39]) * x0, atol=0.02)
+    np.testing.assert_allclose(x.var(0), 1 - alpha_bar[39], rtol=0.05)
+    np.testing.assert_allclose(closed.mean(0), x.mean(0), atol=0.03)
+    np.testing.assert_allclose(closed.var(0), x.var(0), rtol=0.05)
+
+
+def test_with_the_true_noise_ddpm_gives_the_posterior_mean_and_ddim_recovers_x0():
+    rng = np.random.default_rng(1)
+    betas, alpha_bar = cosine_schedule(100)
+    x0, eps = rng.normal(size=(5, 16, 2)), rng.normal(size=(5, 16, 2))
+    for k in (2, 30, 99):
+        x_k = q_sample(x0, np.full(5, k), eps, alpha_bar)
+        ab, ab_prev, beta = alpha_bar[k - 1], alpha_bar[k - 2], betas[k - 1]
+        posterior_mean = np.sqrt(ab_prev) * beta / (1 - ab) * x0 + np.sqrt(1 - beta) * (1 - ab_prev) / (1 - ab) * x_k
+        np.testing.assert_allclose(ddpm_step(x_k, k, eps, betas, alpha_bar, np.zeros_like(x0)), posterior_mean, atol=1e-10)
+        np.testing.assert_allclose(ddim_step(x_k, k, 0, eps, alpha_bar), x0, atol=1e-9)
+
+
+def test_the_kl_term_matches_its_closed_form_and_torch():
+    mu, logvar = torch.tensor([[0.3, -1.0], [0.0, 0.0]]), torch.tensor([[0.2, -0.7], [0.0, 0.0]])
+    ours = kl_to_standard_normal(mu, logvar)
+    q = torch.distributions.Normal(mu, (0.5 * logvar).exp())
+    reference = torch.distributions.kl_divergence(q, torch.distributions.Normal(0.0, 1.0)).sum(-1)
+    torch.testing.assert_close(ours, reference)
+    assert ours[1].item() == 0.0  # the prior itself
+
+
+def test_ensemble_weights_decay_geometrically_from_the_oldest_prediction():
+    w = ensemble_weights(5, m=0.1)
+    assert w.sum() == pytest.approx(1.0) and np.all(np.diff(w) < 0)
+    np.testing.assert_allclose(w[1:] / w[:-1], np.exp(-0.1))
+    np.testing.assert_allclose(ensemble_weights(3, m=0.0), [1 / 3] * 3)
+    with pytest.raises(ValueError, match="n must be a positive integer"):
+        ensemble_weights(0)
+
+
+def test_receding_horizon_and_ensembling_replay_an_open_loop_plan():
+    env = ObstacleEnv()
+    plan = np.array([obstacle_action(np.array([0.0, -1.0]), side=1)] * 16)[None]
+    calls = []
+
+    def predict(window, rng):
+        calls.append(window)
+        return plan
+
+    chunked = run_chunk_policy(env, predict, n_episodes=1, execute=8)[0]
+    assert len(calls) == int(np.ceil(len(chunked.actions) / 8))  # a new chunk every 8 steps
+    calls.clear()
+    ensembled = run_chunk_policy(env, predict, n_episodes=1, ensemble_m=0.1)[0]
+    assert len(calls) == len(ensembled.actions)  # a new chunk every step
+    np.testing.assert_allclose(ensembled.actions, chunked.actions[: len(ensembled.actions)], atol=1e-6)  # equal predictions average to themselves
+
+
+def test_a_trained_diffusion_policy_samples_both_of_the_experts_modes_more_often_than_blends():
+    from ilcourse.learners.diffusion_policy import fit_diffusion_policy
+
+    demos, _ = obstacle_demonstrations(100, seed=0)
+    windows, chunks = chunk_dataset(demos)
+    policy = fit_diffusion_policy(windows, chunks, hidden=128, steps=3000, seed=0)  # the small network keeps the test near 40 s
+    start = np.repeat(np.array([[[0.0, -1.0], [0.0, -1.0]]], dtype=np.float32), 400, axis=0)
+    expert_x = obstacle_action(np.array([0.0, -1.0]), side=1)[0]  # the expert's sideways speed, about 0.53
+    for n_steps in (None, 10):  # every DDPM step, and 10 DDIM steps
+        x = policy.sample(start, np.random.default_rng(0), n_steps=n_steps)[:, 3, 0]  # the 4th action's sideways component
+        left, right = np.mean(x < -expert_x / 2), np.mean(x > expert_x / 2)
+        assert min(left, right) > 0.3 and 1 - left - right < min(left, right), (n_steps, left, right)  # two peaks, a lower valley
