@@ -130,3 +130,26 @@ def test_gail_exercise_needs_the_expert_labelled_one_and_a_stable_softplus():
     assert failed == ["a confident discriminator (logits of size 40)", "logits of size 800"]
     swapped = check("gail_loss_and_reward", learner_labelled_one)
     assert "a discriminator that is right (expert logits high, learner's low)" in [r.name for r in swapped.results if not r.passed]
+
+
+def test_ddpm_exercise_catches_an_off_by_one_level_and_noise_at_the_last_step():
+    def schedule(K):
+        f = np.cos((np.arange(K + 1) / K + 0.008) / 1.008 * np.pi / 2) ** 2
+        betas = np.minimum(1 - f[1:] / f[:-1], 0.999)
+        return betas, np.cumprod(1 - betas)
+
+    def solve(x0, k, noise, z, eps_hat, K, level_shift=0, last_noise=False):
+        betas, ab = schedule(K)
+        i = min(k + level_shift, K) - 1
+        prev = ab[i - 1] if i > 0 else 1.0
+        x_k = np.sqrt(ab[i]) * x0 + np.sqrt(1 - ab[i]) * noise
+        mean = (x_k - betas[i] / np.sqrt(1 - ab[i]) * eps_hat) / np.sqrt(1 - betas[i])
+        if i == 0:  # the last step returns its mean; the wrong variant adds noise of variance beta_1 there
+            return x_k, mean + (np.sqrt(betas[0]) * z if last_noise else 0)
+        return x_k, mean + np.sqrt((1 - prev) / (1 - ab[i]) * betas[i]) * z
+
+    assert check("ddpm_forward_and_reverse", solve).status == "passed"
+    shifted = check("ddpm_forward_and_reverse", lambda **kw: solve(**kw, level_shift=1))
+    assert [r.name for r in shifted.results if r.passed] == ["the noisiest level"]  # alpha_bar[k] instead of alpha_bar[k - 1]
+    noisy = check("ddpm_forward_and_reverse", lambda **kw: solve(**kw, last_noise=True))
+    assert [r.name for r in noisy.results if not r.passed] == ["the first level (no noise added on the way back)"]
