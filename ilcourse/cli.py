@@ -13,7 +13,6 @@
 from __future__ import annotations
 
 import argparse
-import inspect
 import json
 import sys
 from typing import Any
@@ -60,7 +59,7 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
         print(f"error: no experiment named {args.name!r}; run 'python -m ilcourse reproduce --list'", file=sys.stderr)
         return 2
     options = {} if args.jobs is None else {"jobs": args.jobs}
-    if options and "jobs" not in inspect.signature(registry[args.name].func).parameters:
+    if options and "jobs" not in registry[args.name].options:
         print(f"error: experiment {args.name!r} is a single run and takes no --jobs", file=sys.stderr)
         return 2
     results = experiments.run(args.name, seed=args.seed, **options)

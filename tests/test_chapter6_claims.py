@@ -73,3 +73,10 @@ def test_trained_gail_balances_away_from_the_experts_states(control):
     history = np.array([[h["d_acc_learner"] for h in r["history"]] for r in trained]).mean(axis=0)
     smoothed = np.convolve(history, np.ones(8) / 8, mode="valid")
     assert smoothed.min() < 0.55 and smoothed[-1] > 0.7  # fooled for a while, then not
+
+
+def test_the_cartpole_expert_holds_its_pole_within_a_hundredth_of_a_radian():
+    from ilcourse.experts.classic_control import expert_demonstrations
+
+    angle_std = expert_demonstrations("CartPole-v1", 1, seed=100)[0].states[:, 2].std()
+    assert angle_std < 0.01 and 0.2095 / angle_std > 25  # the chapter: "some 30 standard deviations out"

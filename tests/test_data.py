@@ -75,11 +75,12 @@ def test_feature_expectation_errors():
 
 
 def test_state_distance_is_zero_for_one_sample_and_measures_a_shift_in_its_units():
-    from ilcourse.data import state_distance
+    from ilcourse.data import state_distance, state_distances
 
     rng = np.random.default_rng(0)
     a = rng.normal(size=(500, 2))
     assert state_distance(a, a, np.ones(2)) == 0.0
+    np.testing.assert_allclose(state_distances(a + np.array([3.0, 1.0]), a, np.array([1.5, 1.0])), [2.0, 1.0])
     shifted = a + np.array([3.0, 0.0])  # W1 of a pure shift is the shift: (3 / 1.5 + 0) / 2 dimensions
     assert state_distance(shifted, a, np.array([1.5, 1.0])) == pytest.approx(1.0)
     with pytest.raises(ValueError, match="same d"):

@@ -1,8 +1,8 @@
 """Trajectories, demonstration datasets, rollouts and feature expectations."""
 
-from .distance import state_distance
+from .distance import state_distance, state_distances
 from .features import empirical_feature_expectations
 from .rollout import rollout
 from .trajectory import Demonstrations, Trajectory
 
-__all__ = ["Demonstrations", "Trajectory", "empirical_feature_expectations", "rollout", "state_distance"]
+__all__ = ["Demonstrations", "Trajectory", "empirical_feature_expectations", "rollout", "state_distance", "state_distances"]

@@ -34,6 +34,11 @@ class Experiment:
     func: Callable[..., dict[str, Any]]
 
     @property
+    def options(self) -> tuple[str, ...]:
+        """The keyword options the experiment takes besides ``seed``."""
+        return tuple(name for name in inspect.signature(self.func).parameters if name != "seed")
+
+    @property
     def description(self) -> str:
         """The first line of the experiment's docstring."""
         return inspect.getdoc(self.func).splitlines()[0]
@@ -68,10 +73,9 @@ def run(name: str, seed: int = 0, **options: Any) -> dict[str, Any]:
     experiments = registry()
     if name not in experiments:
         raise KeyError(f"no experiment named {name!r}; known: {', '.join(experiments)}")
-    accepted = inspect.signature(experiments[name].func).parameters
-    unknown = sorted(set(options) - set(accepted))
+    unknown = sorted(set(options) - set(experiments[name].options))
     if unknown:
-        raise TypeError(f"experiment {name!r} takes no option {', '.join(unknown)}; it takes {', '.join(accepted)}")
+        raise TypeError(f"experiment {name!r} takes no option {', '.join(unknown)}; it takes {', '.join(experiments[name].options) or 'none'}")
     return experiments[name].func(seed=seed, **options)
 
 

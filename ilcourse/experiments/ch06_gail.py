@@ -11,10 +11,11 @@ learner is evaluated greedily on the same 50 seeded episodes.
 from __future__ import annotations
 
 import time
+from functools import cache
 
 import numpy as np
 
-from ..data import rollout, state_distance
+from ..data import rollout, state_distance, state_distances
 from ..experts.classic_control import SUBSAMPLE, classic_control_expert, subsampled_pairs
 from ..policies import UniformPolicy
 from . import experiment
@@ -61,6 +62,7 @@ def evaluate(env_id: str, policy, seed: int = 0):
     return rollout(make_env(env_id), policy, n_episodes=EVAL_EPISODES, seed=10_000 + seed)
 
 
+@cache  # the same 100 episodes for every run of a process
 def scale(env_id: str) -> dict:
     """The expert's and a uniform random policy's returns, the expert's states, and the unit of the state distance.
 
@@ -156,8 +158,7 @@ def control_run(setup: str, seed: int, total_steps: int) -> dict:
     keys = ("steps", "return", "d_acc_expert", "d_acc_learner", "state_distance")
     history = [{k: round(float(h[k]), 4) for k in keys} for h in res.history]
     episodes, reference = evaluate("CartPole-v1", res.model), scale("CartPole-v1")
-    dimensions = [round(state_distance(episodes.states[:, [j]], reference["expert"].states[:, [j]], reference["unit"][[j]]), 4)
-                  for j in range(episodes.states.shape[1])]
+    dimensions = np.round(state_distances(episodes.states, reference["expert"].states, reference["unit"]), 4).tolist()
     return {"setup": setup, "seed": seed, "greedy": round(float(episodes.returns().mean()), 2), "dimensions": dimensions, "history": history}
 
 
