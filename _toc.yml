@@ -9,4 +9,6 @@ chapters:
   - file: chapters/04_max_margin_irl
   - file: chapters/05_maxent_irl
   - file: chapters/06_gail
+  - file: chapters/07_bc_vs_irl
   - file: chapters/08_diffusion_act
+  - file: chapters/09_connections

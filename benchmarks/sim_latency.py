@@ -16,9 +16,12 @@ from ilcourse.sims.bc_coverage import BC_COVERAGE
 from ilcourse.sims.dagger_showcase import DAGGER_SHOWCASE
 from ilcourse.sims.denoising import DENOISING
 from ilcourse.sims.maxent_heatmap import MAXENT_HEATMAP
+from ilcourse.sims.method_landscape import METHOD_LANDSCAPE
+from ilcourse.sims.query_curves import QUERY_CURVES
 from ilcourse.sims.smile_mixing import SMILE_MIXING
 
-SIMULATIONS = (BC_COVERAGE, DAGGER_SHOWCASE, SMILE_MIXING, MAXENT_HEATMAP, DENOISING)  # denoising's first frame trains chapter 8's run
+# The denoising simulation's first frame trains chapter 8's run.
+SIMULATIONS = (BC_COVERAGE, DAGGER_SHOWCASE, SMILE_MIXING, MAXENT_HEATMAP, QUERY_CURVES, METHOD_LANDSCAPE, DENOISING)
 TARGET_MS = 50.0
 
 

@@ -29,6 +29,13 @@ class Policy(Protocol):
         ...
 
 
+def uniform_policy(n_states: int, n_actions: int) -> np.ndarray:
+    """The uniformly random policy as an (S, A) matrix, :math:`\\pi(a \\mid s) = 1/|\\mathcal A|`: the floor of normalised returns."""
+    if n_states < 1 or n_actions < 1:
+        raise ValueError(f"n_states and n_actions must be positive, got {n_states} and {n_actions}")
+    return np.full((n_states, n_actions), 1.0 / n_actions)
+
+
 def as_policy_matrix(policy, n_states: int, n_actions: int) -> np.ndarray:
     """Return ``policy`` as a validated row-stochastic (S, A) matrix.
 

@@ -1,4 +1,7 @@
-"""Chapter 7's experiments (groundwork for the chapter): where the learners go, and what each does in a changed world."""
+"""Chapter 7's experiments, unit by unit: features, changed worlds, the learners in their own world, exact visitation.
+
+The chapter's claims over seeds are checked in test_chapter7_claims.py.
+"""
 
 import numpy as np
 import pytest
@@ -18,7 +21,7 @@ def test_type_features_mark_path_and_mud_and_leave_the_dock_out():
     F = type_features(world)
     assert F.shape == (world.mdp.n_states, 2)
     np.testing.assert_array_equal(F @ np.array([-1.0, -20.0]), np.where(world.terminals.ravel(), 0.0, world.cell_reward.ravel()))
-    assert set(changed_worlds()) == {"original", "wall on the path", "start in the mud", "slip 0.3"}
+    assert set(changed_worlds()) == {"original", "wall and bypass", "start in the mud", "slip 0.3"}
 
 
 def test_in_its_own_world_the_replanned_irl_reward_is_optimal_and_every_learner_beats_random(transfer):
@@ -26,12 +29,6 @@ def test_in_its_own_world_the_replanned_irl_reward_is_optimal_and_every_learner_
     assert own["irl"] == pytest.approx(own["optimal"], abs=1e-6)
     assert min(own["bc"], own["dagger"]) > own["random"] + 100
     assert transfer["irl_weights"]["mud"] < 5 * transfer["irl_weights"]["path"] < 0  # mud costs several path steps
-
-
-def test_from_a_start_the_demonstrations_never_saw_only_the_replanned_reward_stays_optimal(transfer):
-    mud = transfer["worlds"]["start in the mud"]
-    assert mud["irl"] == pytest.approx(mud["optimal"], abs=1e-6)
-    assert mud["bc"] < mud["optimal"] - 5 and mud["dagger"] < mud["optimal"] - 5
 
 
 def test_bc_drifts_from_the_experts_states_and_dagger_stays_with_them():

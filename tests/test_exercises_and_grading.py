@@ -174,3 +174,18 @@ def test_bradley_terry_exercise_catches_a_naive_log_and_a_flipped_gradient():
     assert failed == ["large margins (returns differing by hundreds)"]
     flipped = check("bradley_terry_loss_and_grad", lambda theta, delta, labels: (stable(theta, delta, labels)[0], -stable(theta, delta, labels)[1]))
     assert not any(r.passed for r in flipped.results)  # a gradient of the wrong sign fails every case
+
+
+def test_horizon_cost_exercise_catches_an_off_by_one_horizon_and_a_discount():
+    def solve(P, cost, p0, policy, T, extra=0, gamma=1.0):
+        d, total = np.asarray(p0, dtype=float), 0.0
+        for t in range(T + extra):
+            total += gamma**t * (d @ cost)
+            d = np.einsum("s,sa,sat->t", d, policy, P)
+        return total
+
+    assert check("expected_horizon_cost", solve).status == "passed"
+    longer = check("expected_horizon_cost", lambda **kw: solve(**kw, extra=1))
+    assert [r.name for r in longer.results if r.passed] == ["a chain into a free dock"]  # one step too many costs nothing only in the dock
+    discounted = check("expected_horizon_cost", lambda **kw: solve(**kw, gamma=0.95))
+    assert [r.name for r in discounted.results if r.passed] == ["one step"]  # the cost over a horizon is not discounted

@@ -1,5 +1,6 @@
 """Package-level promises: a light import, the public names, and notebooks that are source."""
 
+import ast
 import json
 import re
 import subprocess
@@ -53,3 +54,16 @@ def test_every_figure_cell_stored_its_figure():
                 assert "image/png" in kinds, f"{nb_path.name}, cell {i}: figure missing from the stored outputs"
                 alt = cell["metadata"].get("mystnb", {}).get("image", {}).get("alt", "")
                 assert len(alt) > 20, f"{nb_path.name}, cell {i}: a figure needs alt text (cell metadata mystnb.image.alt)"
+
+
+def test_every_shown_source_and_table_is_displayed():
+    """``show_source`` and ``markdown_table`` return a Markdown object, and only a cell's last expression is shown: others need display()."""
+    for nb_path in NOTEBOOKS:
+        nb = json.loads(nb_path.read_text())
+        for i, cell in enumerate(nb["cells"]):
+            if cell["cell_type"] != "code":
+                continue
+            body = ast.parse("".join(cell["source"])).body
+            bare = [k for k, stmt in enumerate(body) if isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Call)
+                    and getattr(stmt.value.func, "id", None) in ("show_source", "markdown_table")]
+            assert all(k == len(body) - 1 for k in bare), f"{nb_path.name}, cell {i}: only the last show_source/markdown_table is shown; display() the others"

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ilcourse import TabularMDP, bellman_residual, policy_evaluation, policy_return, rollout, value_iteration
-from ilcourse.policies import as_policy_matrix
+from ilcourse.policies import as_policy_matrix, uniform_policy
 
 from .conftest import random_mdp
 
@@ -134,3 +134,12 @@ def test_policy_iteration_does_not_cycle_on_ties_and_refuses_a_finite_horizon():
     assert res.n_iters == 1 and np.all(res.policy == 0)
     with pytest.raises(ValueError, match="infinite-horizon"):
         policy_iteration(random_mdp(3, 2, seed=0, gamma=1.0, horizon=4))
+
+
+def test_the_uniform_policy_is_a_distribution_and_scores_the_average_of_the_actions():
+    pi = uniform_policy(3, 4)
+    assert pi.shape == (3, 4) and np.allclose(pi.sum(axis=1), 1.0)
+    mdp = TabularMDP(np.tile(np.eye(3)[:, None, :], (1, 4, 1)), np.arange(12.0).reshape(3, 4), gamma=0.5, p0=np.array([1.0, 0, 0]))
+    assert policy_return(mdp, pi) == pytest.approx(np.mean([0, 1, 2, 3]) / (1 - 0.5))  # staying put, paying the mean reward of state 0
+    with pytest.raises(ValueError, match="n_states and n_actions must be positive"):
+        uniform_policy(0, 4)

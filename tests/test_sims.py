@@ -101,3 +101,17 @@ def test_the_method_landscape_places_every_method_and_names_its_chapter():
     assert "chapter 9" in METHOD_LANDSCAPE.summary(METHOD_LANDSCAPE.result(method="RLHF"))
     html = METHOD_LANDSCAPE.static_html()
     assert html.count("data:image/png;base64,") == len(METHODS) + 1  # one frame per method and the first picture: no kernel needed
+
+
+def test_the_query_curves_read_the_stored_sweep_and_change_with_the_horizon():
+    from ilcourse.experiments.ch07_bc_vs_irl import BUDGETS, HORIZONS, SWEEP_LEARNERS
+    from ilcourse.sims.query_curves import QUERY_CURVES, labels_to_near_expert
+
+    short, long = QUERY_CURVES.result(horizon=HORIZONS[0]), QUERY_CURVES.result(horizon=HORIZONS[-1])
+    assert set(short["curves"]) == set(SWEEP_LEARNERS) and short["budgets"] == list(BUDGETS)
+    assert long["curves"]["bc"]["mean"][0] > 1.5 * short["curves"]["bc"]["mean"][0]  # the slider changes the curves
+    assert all(c["min"][i] <= c["mean"][i] <= c["max"][i] for c in long["curves"].values() for i in range(len(BUDGETS)))
+    assert labels_to_near_expert(np.array([30.0, 11.0, 13.0, 11.5]), np.array([1, 2, 3, 4]), 10.0) == 4  # within 20 %, and staying there
+    assert labels_to_near_expert(np.array([30.0, 13.0]), np.array([1, 2]), 10.0) is None
+    html = QUERY_CURVES.static_html()
+    assert html.count("data:image/png;base64,") == 2 * len(HORIZONS) + 1  # every horizon, with and without the seed range

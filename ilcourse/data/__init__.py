@@ -2,7 +2,7 @@
 
 from .distance import state_distance, state_distances
 from .features import empirical_feature_expectations
-from .rollout import rollout
+from .rollout import rollout, rollout_steps
 from .trajectory import Demonstrations, Trajectory
 
-__all__ = ["Demonstrations", "Trajectory", "empirical_feature_expectations", "rollout", "state_distance", "state_distances"]
+__all__ = ["Demonstrations", "Trajectory", "empirical_feature_expectations", "rollout", "rollout_steps", "state_distance", "state_distances"]

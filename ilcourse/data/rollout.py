@@ -49,6 +49,22 @@ def rollout(env, policy, n_episodes: int = 1, max_steps: int | None = None, seed
     return Demonstrations(episodes)
 
 
+def rollout_steps(env, policy, n_steps: int, rng: np.random.Generator) -> Demonstrations:
+    """Episodes of ``policy`` until exactly ``n_steps`` state-action pairs are recorded (the last one cut short).
+
+    A budget of expert labels spent on demonstrations: chapter 2's round 0 of DAgger and
+    chapter 7's learners at a fixed number of expert queries. Each episode is seeded from ``rng``.
+    """
+    if n_steps < 1:
+        raise ValueError(f"n_steps must be at least 1, got {n_steps}")
+    episodes, count = [], 0
+    while count < n_steps:
+        traj = rollout(env, policy, n_episodes=1, max_steps=n_steps - count, seed=int(rng.integers(2**31)))[0]
+        episodes.append(traj)
+        count += len(traj)
+    return Demonstrations(episodes)
+
+
 def _episode(env, pi, rng: np.random.Generator, max_steps: int | None, seed: int | None) -> Trajectory:
     obs, _ = env.reset(seed=seed)
     observations, actions, rewards = [obs], [], []

@@ -21,7 +21,8 @@ import numpy as np
 
 MIME = "application/vnd.ilcourse.exercise+json"
 # Modules that register exercises, one per chapter.
-MODULES = ("ch01_behavioral_cloning", "ch02_dagger", "ch03_smile", "ch04_max_margin_irl", "ch05_maxent_irl", "ch06_gail", "ch08_diffusion_act",
+MODULES = ("ch01_behavioral_cloning", "ch02_dagger", "ch03_smile", "ch04_max_margin_irl", "ch05_maxent_irl", "ch06_gail", "ch07_bc_vs_irl",
+           "ch08_diffusion_act",
            "ch09_connections")
 
 

@@ -1,4 +1,10 @@
-"""Chapter 9 — connections: RLHF as preference-based reward learning on a gridworld.
+"""Chapter 9 — connections: online planning on a recovered reward, validating policies, and RLHF on a gridworld.
+
+``lookahead-recovered-reward``: MaxEnt IRL (chapter 5) recovers a reward from chapter 5's
+demonstrations; a depth-limited online planner (:mod:`ilcourse.tabular.lookahead`) then
+acts on the true reward and on the recovered ones, and its true return is measured against
+the search depth. ``policy-validation``: held-out action accuracy against true return for
+several learners. ``rlhf-gridworld`` and ``rlhf-seeds``: RLHF's reward model, as follows.
 
 Trajectories of mixed quality are drawn on chapter 5's 6 x 6 world from soft-optimal
 policies at several temperatures (near-optimal to near-random). A hidden labeller compares
@@ -15,9 +21,13 @@ from scipy.stats import spearmanr
 
 from ..data import rollout
 from ..envs.worlds import heatmap_world
+from ..experts import optimal_expert
+from ..learners.behavioral_cloning import behavioral_clone_tabular
+from ..learners.maxent_irl import maxent_irl
 from ..learners.preferences import discounted_features, fit_reward_model, label_pairs
-from ..policies import TabularPolicy
-from ..tabular import policy_return, soft_value_iteration, value_iteration
+from ..policies import TabularPolicy, as_policy_matrix, uniform_policy
+from ..tabular import occupancy, policy_return, soft_value_iteration, value_iteration
+from ..tabular.lookahead import lookahead_policy
 from . import experiment
 
 HORIZON = 20
@@ -58,7 +68,14 @@ def one_run(world, n_pairs: int, phi_pool: np.ndarray, R_pool: np.ndarray, phi_t
     theta = fit_reward_model(phi_pool[i], phi_pool[j], labels, l2=l2)
     rho = spearmanr(phi_test @ theta, R_test).statistic
     return {"n_pairs": n_pairs, "spearman": float(rho), "planned_return": planned_return(world, theta),
-            "label_agreement": float(np.mean(labels == (R_pool[i] > R_pool[j]))), "theta": np.round(theta, 4).tolist()}
+            "label_agreement": float(np.mean(labels == (R_pool[i] > R_pool[j]))), "theta": np.round(theta, 4).tolist(),
+            "favourite_cell": favourite_cell(world, theta)}
+
+
+def favourite_cell(world, cell_reward: np.ndarray) -> int:
+    """The cell where the policy planned on ``cell_reward`` spends most of its discounted time (its destination)."""
+    plan = value_iteration(world.with_cell_reward(np.asarray(cell_reward).reshape(world.shape)).mdp)
+    return int(np.argmax(occupancy(world.mdp, plan.policy)))
 
 
 @experiment("rlhf-gridworld", chapter=9)
@@ -68,8 +85,9 @@ def rlhf_gridworld(seed: int = 0, pair_counts: tuple[int, ...] = PAIR_COUNTS, n_
     Returns ``runs`` (one per pair count: ``spearman`` on the held-out trajectories,
     ``planned_return`` (true return of the policy planned on the learned reward),
     ``ratio`` (J / J*), ``normalized`` ((J − J_random)/(J* − J_random)), ``label_agreement`` (share of labels that
-    agree with the true order) and ``theta`` (the learned reward per cell)), ``optimal_return``
-    J*, ``random_return`` J_random, ``true_reward`` and ``test_return_range``.
+    agree with the true order), ``theta`` (the learned reward per cell) and ``favourite_cell`` (where the
+    planned policy spends most of its time)), ``optimal_return`` J*, ``random_return`` J_random,
+    ``true_reward``, ``test_return_range`` and ``pool_visits`` (discounted visits of each cell, summed over the pool).
     """
     world = heatmap_world()
     rng = np.random.default_rng(seed)
@@ -79,10 +97,158 @@ def rlhf_gridworld(seed: int = 0, pair_counts: tuple[int, ...] = PAIR_COUNTS, n_
     phi_pool, phi_test = features_of(world, pool), features_of(world, test)
     R_pool, R_test = phi_pool @ true, phi_test @ true
     J_opt = policy_return(world.mdp, value_iteration(world.mdp).policy)
-    J_rand = policy_return(world.mdp, np.full((world.mdp.n_states, world.mdp.n_actions), 1 / world.mdp.n_actions))
+    J_rand = random_return(world)
     runs = []
     for n in pair_counts:
         run = one_run(world, n, phi_pool, R_pool, phi_test, R_test, rng, l2)
         runs.append(run | {"ratio": run["planned_return"] / J_opt, "normalized": (run["planned_return"] - J_rand) / (J_opt - J_rand)})
     return {"runs": runs, "optimal_return": J_opt, "random_return": J_rand, "true_reward": true.tolist(),
-            "test_return_range": [float(R_test.min()), float(R_test.max())]}
+            "test_return_range": [float(R_test.min()), float(R_test.max())], "pool_visits": np.round(phi_pool.sum(axis=0), 4).tolist()}
+
+
+def random_return(world) -> float:
+    """True return of the uniformly random policy, the zero of the normalised return."""
+    mdp = world.mdp
+    return policy_return(mdp, uniform_policy(mdp.n_states, mdp.n_actions))
+
+
+def normalized_return(world, policy) -> float:
+    """:math:`(J(\\pi) - J_{random}) / (J^* - J_{random})` on the world's true reward: 0 is random, 1 is optimal."""
+    J_opt = policy_return(world.mdp, value_iteration(world.mdp).policy)
+    J_rand = random_return(world)
+    return (policy_return(world.mdp, policy) - J_rand) / (J_opt - J_rand)
+
+
+@experiment("rlhf-seeds", chapter=9)
+def rlhf_seeds(seed: int = 0, n_seeds: int = 5, penalties: tuple[float, ...] = (L2, 1e-3)) -> dict:
+    """The pairs sweep of ``rlhf-gridworld`` for seeds ``seed .. seed + n_seeds - 1`` and two penalties (about 25 s).
+
+    Keys: ``seeds``, ``pair_counts``, ``penalties``, and ``runs[str(l2)]``: one list per seed of
+    the ``runs`` of :func:`rlhf_gridworld` (``theta`` included).
+    """
+    seeds = list(range(seed, seed + n_seeds))
+    runs = {str(l2): [rlhf_gridworld(seed=s, l2=l2)["runs"] for s in seeds] for l2 in penalties}
+    return {"seeds": seeds, "pair_counts": list(PAIR_COUNTS), "penalties": list(penalties), "runs": runs}
+
+
+# -- online planning on a recovered reward ---------------------------------------------------
+
+IRL_HORIZON = 12  # chapter 5's set-up: 50 demonstrations of 12 steps
+DEPTHS = tuple(range(1, 13))
+SMOOTH_WIDTH = 3.0
+
+
+def smooth_features(world, width: float = SMOOTH_WIDTH) -> np.ndarray:
+    """Gaussian bumps, one centred on every cell: :math:`\\beta_j(s) = \\exp(-\\|c(s) - c_j\\|^2 / 2w^2)`, shape (S, S).
+
+    A reward linear in them, :math:`r(s) = \\sum_j \\phi_j \\beta_j(s)`, is smooth over the grid at the
+    scale ``width`` (in cells); with ``width`` → 0 they become the one-hot features.
+    """
+    if width <= 0:
+        raise ValueError(f"width must be positive, got {width!r}")
+    rows, cols = np.divmod(np.arange(world.mdp.n_states), world.shape[1])
+    d2 = (rows[:, None] - rows[None, :]) ** 2 + (cols[:, None] - cols[None, :]) ** 2
+    return np.exp(-d2 / (2 * width**2))
+
+
+def recovered_rewards(world, demos) -> dict[str, np.ndarray]:
+    """Cell rewards recovered by MaxEnt IRL from ``demos``: chapter 5's one-hot features, and :func:`smooth_features`."""
+    out = {}
+    for name, F, n_iters in (("maxent-onehot", world.one_hot_features(), 200), ("maxent-smooth", smooth_features(world), 300)):
+        res = maxent_irl(demos, world.mdp, F, gamma=1.0, lr=0.1, n_iters=n_iters, horizon=IRL_HORIZON, tol=0)
+        out[name] = F @ res.phi
+    return out
+
+
+def min_depth(curve, depths, level: float = 0.95):
+    """The smallest depth whose normalised return reaches ``level`` (None if none does)."""
+    return next((d for d, v in zip(depths, curve, strict=True) if v >= level), None)
+
+
+@experiment("lookahead-recovered-reward", chapter=9)
+def lookahead_recovered_reward(seed: int = 0, n_seeds: int = 5, n_demos: int = 50, depths: tuple[int, ...] = DEPTHS) -> dict:
+    """A depth-limited online planner on the true reward and on rewards recovered by MaxEnt IRL: true return against depth.
+
+    Chapter 5's world and demonstrations (``n_demos`` of 12 steps, one set per seed ``seed ..
+    seed + n_seeds - 1``). Rewards: ``true``, ``maxent-onehot`` (chapter 5's features) and
+    ``maxent-smooth`` (:func:`smooth_features`, width 3). Keys: ``depths``, ``seeds``,
+    ``normalized[reward]`` (per seed, the normalised true return of the depth-d planner for
+    each depth), ``full_plan[reward]`` (per seed, of value iteration on that reward),
+    ``min_depth[reward]`` (per seed, the smallest depth reaching 0.95), ``rewards`` (the
+    first seed's reward maps, 6 x 6) and ``distance`` (steps from the start to the nearest
+    rewarding cell).
+    """
+    world = heatmap_world()
+    expert = optimal_expert(world.mdp)
+    env = world.make_env(max_episode_steps=IRL_HORIZON)
+    seeds = list(range(seed, seed + n_seeds))
+    names = ("true", "maxent-onehot", "maxent-smooth")
+    normalized = {n: [] for n in names}
+    full = {n: [] for n in names}
+    maps = {}
+    for s in seeds:
+        demos = rollout(env, expert, n_episodes=n_demos, seed=s)
+        rewards = {"true": world.cell_reward.ravel()} | recovered_rewards(world, demos)
+        for name, r in rewards.items():
+            mdp = world.with_cell_reward(r.reshape(world.shape)).mdp
+            normalized[name].append([round(normalized_return(world, lookahead_policy(mdp, d)), 4) for d in depths])
+            full[name].append(round(normalized_return(world, as_policy_matrix(value_iteration(mdp).policy, *world.mdp.R.shape)), 4))
+            if s == seed:
+                maps[name] = np.round(r.reshape(world.shape), 3).tolist()
+    start = np.argwhere(world.start > 0)[0]
+    distance = int(np.abs(np.argwhere(world.cell_reward > 0) - start).sum(axis=1).min())
+    return {"depths": list(depths), "seeds": seeds, "normalized": normalized, "full_plan": full,
+            "min_depth": {n: [min_depth(c, depths) for c in normalized[n]] for n in names}, "rewards": maps, "distance": distance}
+
+
+# -- policy validation -----------------------------------------------------------------------
+
+BC_DEMOS = (1, 3, 10, 50)
+PLANNER_DEPTH = 9
+
+
+@experiment("policy-validation", chapter=9)
+def policy_validation(seed: int = 0, n_seeds: int = 5, n_test: int = 100) -> dict:
+    """Held-out action accuracy against true return, for BC, MaxEnt IRL + planning, a lookahead planner and a random policy.
+
+    On chapter 5's world, per seed (``seed .. seed + n_seeds - 1``): 50 expert demonstrations
+    of 12 steps train tabular BC (greedy counts, uniform where unseen) on the first 1, 3, 10
+    and 50 of them and MaxEnt IRL (one-hot features, then value iteration); the depth-9
+    lookahead planner on the true reward and the uniformly random policy need no data. Each
+    is scored by its **accuracy**, the mean probability it gives the expert's action on
+    ``n_test`` fresh expert episodes of 20 steps, and by its normalised true return. Keys:
+    ``learners``, ``seeds``, ``accuracy[learner]`` and ``normalized[learner]`` (per seed),
+    ``goal_share`` (per seed, the share of the planner's disagreements with the expert that
+    lie in the rewarding corner).
+    """
+    world = heatmap_world()
+    S, A = world.mdp.R.shape
+    expert = optimal_expert(world.mdp)
+    env = world.make_env(max_episode_steps=IRL_HORIZON)
+    goal = world.cell_reward.ravel() > 0
+    seeds = list(range(seed, seed + n_seeds))
+    learners = [f"BC, {n} demo{'s' * (n > 1)}" for n in BC_DEMOS] + ["MaxEnt IRL + planning", f"lookahead, depth {PLANNER_DEPTH}", "random"]
+    accuracy = {name: [] for name in learners}
+    normalized = {name: [] for name in learners}
+    goal_share = []
+    for s in seeds:
+        demos = rollout(env, expert, n_episodes=50, seed=s)
+        test = rollout(world.make_env(max_episode_steps=20), expert, n_episodes=n_test, seed=10_000 + s)
+        policies = [greedy_bc(demos[:n], S, A) for n in BC_DEMOS]
+        phi = maxent_irl(demos, world.mdp, world.one_hot_features(), gamma=1.0, lr=0.1, n_iters=200, horizon=IRL_HORIZON, tol=0).phi
+        policies.append(as_policy_matrix(value_iteration(world.with_cell_reward(phi.reshape(world.shape)).mdp).policy, S, A))
+        policies.append(lookahead_policy(world.mdp, PLANNER_DEPTH))
+        policies.append(uniform_policy(S, A))
+        for name, P in zip(learners, policies, strict=True):
+            accuracy[name].append(round(float(np.mean(P[test.states, test.actions])), 4))
+            normalized[name].append(round(normalized_return(world, P), 4))
+        miss = 1 - policies[-2][test.states, test.actions]
+        goal_share.append(round(float(miss[goal[test.states]].sum() / miss.sum()), 4))
+    return {"learners": learners, "seeds": seeds, "accuracy": accuracy, "normalized": normalized, "goal_share": goal_share}
+
+
+def greedy_bc(demos, n_states: int, n_actions: int) -> np.ndarray:
+    """Tabular BC's most frequent expert action per state (ties and unseen states uniform), as an (S, A) matrix."""
+    P = behavioral_clone_tabular(demos, n_states, n_actions, smoothing=0.0)
+    best = P == P.max(axis=1, keepdims=True)
+    return best / best.sum(axis=1, keepdims=True)

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..data import Demonstrations, rollout
+from ..data import Demonstrations, rollout_steps
 from ..policies import as_policy
 
 
@@ -129,7 +129,7 @@ def dagger(env, expert_policy, n_iters: int = 10, n_rollout_steps: int = 200, *,
     learner = learner if learner is not None else _default_learner(env)
     rng = np.random.default_rng(seed)
     if initial_demos is None:
-        initial_demos = _expert_demos(env, expert_policy, n_rollout_steps, rng)
+        initial_demos = rollout_steps(env, expert_policy, n_rollout_steps, rng)
     states, actions = initial_demos.states, initial_demos.actions
     policy = learner.fit(states, actions)
     history = [DaggerRound(0, len(states), len(states), float(np.mean(initial_demos.returns())), states, policy)]
@@ -143,15 +143,6 @@ def dagger(env, expert_policy, n_iters: int = 10, n_rollout_steps: int = 200, *,
         mean_return = float(np.mean(returns)) if returns else float("nan")
         history.append(DaggerRound(n, len(states), history[-1].expert_queries + len(visited), mean_return, visited, policy))
     return policy, history
-
-
-def _expert_demos(env, expert, n_steps: int, rng: np.random.Generator) -> Demonstrations:
-    demos, count = [], 0
-    while count < n_steps:
-        traj = rollout(env, expert, n_episodes=1, max_steps=n_steps - count, seed=int(rng.integers(2**31)))[0]
-        demos.append(traj)
-        count += len(traj)
-    return Demonstrations(demos)
 
 
 def _default_learner(env):

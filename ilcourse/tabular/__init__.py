@@ -1,5 +1,6 @@
 """The tabular core: finite MDPs, exact planning and state distributions (numpy/scipy only)."""
 
+from .lookahead import lookahead_policy, lookahead_q
 from .mdp import TabularMDP
 from .occupancy import feature_expectations, occupancy, reach_probabilities, state_distributions
 from .planning import PlanningResult, bellman_residual, policy_evaluation, policy_iteration, policy_return, value_iteration
@@ -11,6 +12,8 @@ __all__ = [
     "TabularMDP",
     "bellman_residual",
     "feature_expectations",
+    "lookahead_policy",
+    "lookahead_q",
     "occupancy",
     "policy_evaluation",
     "policy_iteration",
