@@ -28,6 +28,8 @@ def regret(runs, world, learner, kind="types"):
 
 
 def test_in_the_original_world_the_replanned_reward_is_optimal_and_dagger_nearly(runs):
+    first = runs["types"][0]
+    assert 240 <= first["expert_pairs"] <= 260 and first["dagger_queries"] == 8 * first["expert_pairs"]  # "about 250", "eight times BC's labels"
     assert np.all(np.abs(regret(runs, "original", "irl")) < 1e-6)
     assert np.all(regret(runs, "original", "dagger") < 0.5)
     bc = regret(runs, "original", "bc")
@@ -122,6 +124,7 @@ def test_what_the_sweep_shows(sweep):
             for learner in ch07.SWEEP_LEARNERS:
                 assert np.all(np.abs(mean(T, learner)[b >= 240] - mean(60, learner)[b >= 240]) < 3)
     assert mean(120, "bc")[0] > 1.9 * mean(30, "bc")[0]  # "doubles, 88 to 181"
+    assert round(mean(30, "smile")[-1]) == 84 and round(mean(30, "bc")[-1]) == 45  # the SMILe pitfall's "84 at 960 labels, against BC's 45"
     assert round(mean(60, "dagger")[2]) == 71 and round(mean(60, "bc")[2]) == 84  # "71 against 84 at 120 labels"
     expert60 = sweep["expert"]["60"]
     assert labels_to_near_expert(mean(60, "dagger"), b, expert60) == 480 and labels_to_near_expert(mean(60, "bc"), b, expert60) == 960
