@@ -38,3 +38,10 @@ def test_bc_drifts_from_the_experts_states_and_dagger_stays_with_them():
     tv = shift["total_variation"]
     assert tv["expert"] == 0.0 and tv["bc"] > 5 * tv["dagger"]
     assert shift["mud"]["bc"] > shift["mud"]["expert"] and shift["unseen"]["bc"] > shift["unseen"]["dagger"]
+
+
+def test_an_unknown_reward_model_is_named_in_the_error():
+    from ilcourse.experiments.ch07_bc_vs_irl import replan
+
+    with pytest.raises(ValueError, match="features must be one of"):
+        replan(dock_world(), np.zeros(2), features="colours")

@@ -3,9 +3,11 @@
 Everything is learned in chapter 0's dock world (a paved path around a field of mud, the
 dock at the far end): behavioral cloning of the expert's demonstrations, DAgger with the
 expert on call, and MaxEnt IRL's reward over the cell types (path, mud). Then the world
-changes — a wall across the path with a paved bypass, a start in the mud, a slipperier floor — and each learner is
-scored by its expected **true** return there: BC and DAgger run their learned policies,
-the IRL learner plans again (value iteration) on its recovered reward in the new world.
+changes — a wall across the path with a paved bypass, a start in the mud, a slipperier
+floor — and each learner is scored by its expected **true** return there: BC and DAgger
+run their learned policies, the IRL learner plans again (value iteration) on its recovered
+reward in the new world. Also here: the exact state visitation of the learners (covariate
+shift), and Simulation 5's sweep of cost against expert labels and horizon.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import time
 
 import numpy as np
 
-from ..data import rollout, rollout_steps
+from ..data import empirical_feature_expectations, rollout, rollout_steps
 from ..envs.gridworld import GridWorld
 from ..envs.worlds import DOCK_LAYOUT, DOCK_TRUE_REWARD, dock_world
 from ..experts import optimal_expert
@@ -53,6 +55,13 @@ def cell_features(world: GridWorld) -> np.ndarray:
 FEATURES = {"types": type_features, "cells": cell_features}
 
 
+def features_of(world: GridWorld, features: str) -> np.ndarray:
+    """The state features (S, k) named ``features`` (a key of :data:`FEATURES`) of ``world``."""
+    if features not in FEATURES:
+        raise ValueError(f"features must be one of {sorted(FEATURES)}, got {features!r}")
+    return FEATURES[features](world)
+
+
 def changed_worlds() -> dict[str, GridWorld]:
     """The dock world and three changes of it, each with the task's true reward."""
     base = dock_world()
@@ -76,10 +85,11 @@ def learn(seed: int, with_irl: bool = True, features: str = "types") -> dict:
     dagger_policy, history = dagger(env, expert, n_iters=8, n_rollout_steps=len(demos.states), learner=table, initial_demos=demos, seed=seed)
     learned = {"expert": expert.probs, "bc": table.fit(demos.states, demos.actions).probs, "dagger": dagger_policy.probs,
                "demo_states": np.unique(np.concatenate([t.observations for t in demos])), "expert_pairs": len(demos.states),
-               "dagger_queries": history[-1].expert_queries}
+               "dagger_queries": history[-1].expert_queries,
+               "demo_mud": float(empirical_feature_expectations(demos, type_features(base), base.gamma)[list(CELL_TYPES).index("mud")])}
     if with_irl:
         irl = fit_reward(base, demos, features)
-        learned |= {"irl_weights": irl.phi, "irl_residual": irl.residuals[-1], "mu_E": irl.mu_E}
+        learned |= {"irl_weights": irl.phi, "irl_residual": irl.residuals[-1]}
     return learned
 
 
@@ -94,7 +104,7 @@ def clone_learner(mdp) -> TabularLearner:
 
 def fit_reward(world: GridWorld, demos, features: str = "types"):
     """MaxEnt IRL (chapter 5) from ``demos`` in ``world`` of a reward linear in ``features`` ("types": :data:`CELL_TYPES`; "cells": one-hot)."""
-    return maxent_irl(demos, world.mdp, FEATURES[features](world), gamma=world.gamma, lr=IRL_LR, n_iters=IRL_ITERS, tol=1e-3)
+    return maxent_irl(demos, world.mdp, features_of(world, features), gamma=world.gamma, lr=IRL_LR, n_iters=IRL_ITERS, tol=1e-3)
 
 
 def least_achievable(world: GridWorld, k: int) -> float:
@@ -109,9 +119,7 @@ def least_achievable(world: GridWorld, k: int) -> float:
 
 def replan(world: GridWorld, weights: np.ndarray, features: str = "types") -> np.ndarray:
     """The optimal deterministic policy (S,) of ``world`` with its true reward replaced by the learned reward ``features @ weights``."""
-    if features not in FEATURES:
-        raise ValueError(f"features must be one of {sorted(FEATURES)}, got {features!r}")
-    reward = FEATURES[features](world) @ np.asarray(weights)
+    reward = features_of(world, features) @ np.asarray(weights)
     return value_iteration(world.with_cell_reward(reward.reshape(world.shape)).mdp).policy
 
 
@@ -119,7 +127,8 @@ def replan(world: GridWorld, weights: np.ndarray, features: str = "types") -> np
 def transfer(seed: int = 0, features: str = "types") -> dict:
     """BC, DAgger and MaxEnt IRL learned in the dock world, scored on the true reward of three changed worlds.
 
-    Returns ``worlds`` ({world: {"optimal", "bc", "dagger", "irl", "random"}: expected true
+    ``features`` is the IRL learner's reward model: "types" (a weight per cell type) or
+    "cells" (a weight per cell). Returns ``worlds`` ({world: {"optimal", "bc", "dagger", "irl", "random"}: expected true
     return from the world's start}), ``irl_weights`` (the recovered reward per cell type of
     :data:`CELL_TYPES`; the truth is path −1, mud −20), ``irl_residual`` (the last feature-matching
     residual), ``demo_mud`` (the demonstrations' discounted mud count) against ``least_mud``
@@ -136,8 +145,7 @@ def transfer(seed: int = 0, features: str = "types") -> dict:
     weights = np.round(learned["irl_weights"], 3).tolist()
     return {"worlds": scores, "irl_weights": dict(zip(CELL_TYPES, weights, strict=True)) if features == "types" else weights,
             "expert_pairs": learned["expert_pairs"], "dagger_queries": learned["dagger_queries"], "irl_residual": learned["irl_residual"],
-            "demo_mud": float(learned["mu_E"] @ type_features(dock_world())[:, 1] if features == "cells" else learned["mu_E"][1]),
-            "least_mud": least_achievable(dock_world(), 1)}
+            "demo_mud": learned["demo_mud"], "least_mud": least_achievable(dock_world(), list(CELL_TYPES).index("mud"))}
 
 
 @experiment("covariate-shift", chapter=7)
