@@ -200,23 +200,23 @@ def learn_on_budget(world: GridWorld, horizon: int, budget: int, seed: int) -> d
     env = world.make_env(max_episode_steps=horizon)
     demos = rollout_steps(env, expert, budget, np.random.default_rng(seed))
     table = clone_learner(mdp)
-    out, clock = {}, time.perf_counter()
-    out["bc"] = table.fit(demos.states, demos.actions).probs
-    clock = _lap(out, "bc", clock)
-    out["dagger"] = dagger(env, expert, n_iters=budget // ROUND, n_rollout_steps=ROUND, learner=table, seed=seed)[0].probs
-    clock = _lap(out, "dagger", clock)
-    mixture = smile(env, expert, n_iters=budget // ROUND, beta=0.5, steps_per_iter=ROUND, learner=table, seed=seed)
-    out["smile"] = sum(w * np.asarray(c.probs) for w, c in zip(mixture.weights, mixture.components, strict=True))
-    clock = _lap(out, "smile", clock)
-    out["maxent"] = as_policy_matrix(replan(world, fit_reward(world, demos).phi), mdp.n_states, mdp.n_actions)
-    _lap(out, "maxent", clock)
-    return out
+    n_rounds = budget // ROUND
+
+    def smile_policy():
+        mixture = smile(env, expert, n_iters=n_rounds, beta=0.5, steps_per_iter=ROUND, learner=table, seed=seed)
+        return sum(w * np.asarray(c.probs) for w, c in zip(mixture.weights, mixture.components, strict=True))
+
+    return {"bc": _timed(lambda: table.fit(demos.states, demos.actions).probs),
+            "dagger": _timed(lambda: dagger(env, expert, n_iters=n_rounds, n_rollout_steps=ROUND, learner=table, seed=seed)[0].probs),
+            "smile": _timed(smile_policy),
+            "maxent": _timed(lambda: as_policy_matrix(replan(world, fit_reward(world, demos).phi), mdp.n_states, mdp.n_actions))}
 
 
-def _lap(out: dict, name: str, start: float) -> float:
-    now = time.perf_counter()
-    out[name] = (np.asarray(out[name]), now - start)
-    return now
+def _timed(fit) -> tuple[np.ndarray, float]:
+    """``fit()``'s policy matrix and the seconds it took."""
+    start = time.perf_counter()
+    policy = np.asarray(fit())
+    return policy, time.perf_counter() - start
 
 
 @experiment("query-sweep", chapter=7)
@@ -228,7 +228,7 @@ def query_sweep(seed: int = 0, n_seeds: int = SWEEP_SEEDS, horizons: tuple[int, 
     (:func:`horizon_cost`), for the seeds seed, …, seed + n_seeds − 1. Returns ``horizons``, ``budgets``, ``seeds``,
     ``expert`` ({T: the expert's cost}), ``cost`` ({T: {learner: [per budget: [per seed]]}})
     and ``seconds`` ({learner: [per budget: median time to learn over seeds and horizons]}).
-    About 5 minutes; stored (``reproduce query-sweep --store``).
+    About 9 minutes on one core; stored (``reproduce query-sweep --store``).
     """
     world = dock_world()
     expert = optimal_expert(world.mdp).probs
