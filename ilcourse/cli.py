@@ -7,17 +7,24 @@
     and optionally write them to FILE as JSON or store them in the package (the stored
     results a notebook reads for a sweep too long to re-run there);
 ``python -m ilcourse grade NOTEBOOK... [--timeout S]``
-    execute learners' copies of a chapter and print a score table (see :mod:`ilcourse.grading`).
+    execute learners' copies of a chapter and print a score table (see :mod:`ilcourse.grading`);
+    the exit code is 1 when a notebook could not be graded fully (its ``problem`` column).
+
+The arguments are checked before any work starts; an error is one line on stderr and a
+non-zero exit code (2, as for argparse's own usage errors).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+from pathlib import Path
 from typing import Any
 
 from . import experiments
+from ._validation import check_int
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -59,8 +66,16 @@ def main(argv: list[str] | None = None) -> int:
 def _grade(args: argparse.Namespace) -> int:
     from .grading import format_grades, grade_notebook
 
-    print(format_grades([grade_notebook(path, timeout=args.timeout) for path in args.notebooks]))
-    return 0
+    try:
+        check_int(args.timeout, "--timeout")
+    except ValueError as err:
+        return _error(err)
+    grades = [grade_notebook(path, timeout=args.timeout) for path in args.notebooks]
+    print(format_grades(grades))
+    failed = sum(bool(g.problem) for g in grades)
+    if failed:
+        print(f"error: {failed} of {len(grades)} notebook(s) not graded fully", file=sys.stderr)
+    return 1 if failed else 0
 
 
 def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
@@ -73,17 +88,22 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
     if args.name is None:
         parser.error("reproduce needs an experiment NAME or --list")
     if args.name not in registry:
-        print(
-            f"error: no experiment named {args.name!r}; run 'python -m ilcourse reproduce --list'",
-            file=sys.stderr,
+        return _error(
+            f"no experiment named {args.name!r}; run 'python -m ilcourse reproduce --list'"
         )
-        return 2
     options = {} if args.jobs is None else {"jobs": args.jobs}
     if options and "jobs" not in registry[args.name].options:
-        print(
-            f"error: experiment {args.name!r} is a single run and takes no --jobs", file=sys.stderr
-        )
-        return 2
+        return _error(f"experiment {args.name!r} is a single run and takes no --jobs")
+    try:  # everything is checked before the experiment runs, so that no result is lost
+        check_int(args.seed, "--seed", minimum=0)
+        if options and args.jobs == 0:  # joblib's n_jobs: -1 is every core, 0 means nothing
+            raise ValueError("--jobs must not be 0 (joblib: 1 or more jobs, or -1 for all cores)")
+        if args.json:
+            _check_writable(Path(args.json), "--json")
+        if args.store:
+            _check_writable(experiments.RESULTS / f"{args.name}.json", "--store", True)
+    except ValueError as err:
+        return _error(err)
     results = experiments.run(args.name, seed=args.seed, **options)
     print(f"# {args.name} (seed {args.seed}): {registry[args.name].description}\n")
     print(format_results(results))
@@ -94,6 +114,26 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
     if args.store:
         print(f"\nstored {experiments.store(args.name, results)}")
     return 0
+
+
+def _check_writable(path: Path, option: str, makes_folder: bool = False) -> None:
+    """Raise ``ValueError`` naming ``option`` unless ``path`` can be written: its folder exists
+    (or, with ``makes_folder``, the folder's parent does) and is writable, and ``path`` is not
+    a folder or a read-only file."""
+    folder = path.parent if path.parent.exists() or not makes_folder else path.parent.parent
+    if path.is_dir():
+        raise ValueError(f"{option}: {path} is a folder, not a file")
+    if not folder.is_dir():
+        raise ValueError(f"{option}: the folder {folder} does not exist")
+    target = path if path.exists() else folder
+    if not os.access(target, os.W_OK):
+        raise ValueError(f"{option}: {target} is not writable")
+
+
+def _error(message: object) -> int:
+    """Print ``message`` as the command line's one-line error and return its exit code."""
+    print(f"error: {message}", file=sys.stderr)
+    return 2
 
 
 def format_results(results: dict[str, Any]) -> str:

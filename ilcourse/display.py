@@ -11,6 +11,8 @@ import inspect
 from collections.abc import Sequence
 from typing import Any
 
+from ._validation import check_int
+
 
 def show_source(obj: Any):
     """The source code of ``obj`` (function, class or module) as a highlighted Markdown code
@@ -35,9 +37,21 @@ def markdown_table(
     columns : dict, optional
         Keys to show, mapped to their column titles (default: every key of the first row).
         A row without one of the keys shows a dash there.
+    digits : int, optional
+        Significant places of a float (at least 1).
+
+    Raises
+    ------
+    ValueError
+        If ``rows`` is empty and no ``columns`` are given, or ``digits`` is below 1.
+    TypeError
+        If ``digits`` is not an integer.
     """
     from IPython.display import Markdown
 
+    if not rows and columns is None:
+        raise ValueError("rows is empty: give at least one row, or the columns of an empty table")
+    check_int(digits, "digits")
     columns = columns or {k: k for k in rows[0]}
 
     def fmt(v: Any) -> str:

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ._validation import check_int
 from .exercises import MIME as EXERCISE_MIME
 from .exercises import registry
 from .quiz import QUIZ_MIME
@@ -30,7 +31,24 @@ class Grade:
 
 def grade_notebook(path: str | Path, timeout: int = 300) -> Grade:
     """Execute ``path`` and collect its exercise reports and quiz answers (never raises for a
-    broken notebook)."""
+    broken notebook: what went wrong is the grade's ``problem``).
+
+    Parameters
+    ----------
+    path : str or Path
+        The learner's notebook; its name starts with the chapter number (``01_...``).
+    timeout : int, optional
+        Time limit of one cell in seconds.
+
+    Raises
+    ------
+    TypeError
+        If ``timeout`` is not an integer.
+    ValueError
+        If ``timeout`` is not positive (there is no unlimited run: a hanging cell would stop
+        the whole class's grading).
+    """
+    check_int(timeout, "timeout")
     import nbformat
     from nbclient import NotebookClient
     from nbclient.exceptions import CellTimeoutError, DeadKernelError

@@ -7,12 +7,13 @@
   :math:`m` and spread :math:`s` of a training set, stored as buffers so that it is saved and
   moved with the network it feeds.
 
-Also :func:`torch_threads`, the number of CPU threads a block runs with.
+Also :func:`torch_threads`, the number of CPU threads a block runs with, and
+:func:`check_finite_parameters`, the neural learners' last guard against a diverged model.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 
@@ -20,6 +21,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from ._validation import as_finite_array, check_int, check_real
 from .policies import Policy, needs_rng
 
 
@@ -37,8 +39,31 @@ def torch_threads(n: int) -> Iterator[None]:
         torch.set_num_threads(previous)
 
 
+def check_finite_parameters(params: Iterable[torch.Tensor], who: str, step: int) -> None:
+    """Stop with a :class:`FloatingPointError` naming ``who`` and the ``step`` when a trained
+    parameter is NaN or infinite (a divergence in a step whose loss was not looked at)."""
+    if not all(bool(torch.isfinite(p).all()) for p in params):
+        raise FloatingPointError(
+            f"{who}: the model's parameters became NaN or infinite by step {step}; the model "
+            "diverged (check the data for extreme values, or lower the learning rate)"
+        )
+
+
 def mlp(n_in: int, n_out: int, hidden: tuple[int, ...] = (64, 64)) -> nn.Sequential:
-    """A multilayer perceptron with tanh hidden layers."""
+    """A multilayer perceptron with tanh hidden layers.
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``n_in`` or ``n_out`` is not a positive integer, or ``hidden`` is not a sequence
+        of positive integers (an empty one gives a linear map).
+    """
+    check_int(n_in, "n_in")
+    check_int(n_out, "n_out")
+    if not isinstance(hidden, Sequence) or isinstance(hidden, str):
+        raise TypeError(f"hidden must be a tuple of layer widths, got {hidden!r}")
+    for i, width in enumerate(hidden):
+        check_int(width, f"hidden[{i}]")
     layers: list[nn.Module] = []
     for width in hidden:
         layers += [nn.Linear(n_in, width), nn.Tanh()]
@@ -55,6 +80,12 @@ class Standardizer(nn.Module):
     mean, std : array-like, shape (d,)
         The statistics; :meth:`fit` computes them from data, with ``eps`` added to the
         spread so that a constant input does not divide by zero.
+
+    Raises
+    ------
+    ValueError
+        If ``mean`` and ``std`` are not vectors of one shape, are not finite (as float32), or
+        ``std`` is not positive.
     """
 
     def __init__(self, mean, std) -> None:
@@ -64,23 +95,28 @@ class Standardizer(nn.Module):
             raise ValueError(
                 f"mean and std must be vectors of one shape, got {mean.shape} and {std.shape}"
             )
-        if not (np.all(np.isfinite(mean)) and np.all(np.isfinite(std)) and np.all(std > 0)):
-            raise ValueError("mean must be finite and std finite and positive")
+        as_finite_array(mean, "mean")
+        as_finite_array(std, "std")
+        if np.any(std <= 0):
+            raise ValueError(f"std must be positive, found {float(std.min()):g}")
         self.register_buffer("mean", torch.as_tensor(mean))
         self.register_buffer("std", torch.as_tensor(std))
 
     @classmethod
     def fit(cls, x, eps: float = 1e-6) -> Standardizer:
         """The standardisation of the rows of ``x`` (n, d): their mean and standard deviation +
-        ``eps``."""
+        ``eps``; a NaN or infinite ``x``, or a negative ``eps``, is a :class:`ValueError`."""
         x = np.asarray(x, dtype=np.float32)
         if x.ndim != 2 or len(x) == 0:
             raise ValueError(f"x must be a non-empty (n, d) array, got shape {x.shape}")
+        as_finite_array(x, "x")
+        check_real(eps, "eps", low=0.0)
         return cls(x.mean(axis=0), x.std(axis=0) + eps)
 
     @classmethod
     def identity(cls, dim: int) -> Standardizer:
-        """No standardisation (mean 0, spread 1)."""
+        """No standardisation (mean 0, spread 1) of ``dim`` (a positive integer) inputs."""
+        check_int(dim, "dim")
         return cls(np.zeros(dim), np.ones(dim))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
@@ -102,6 +138,14 @@ class NeuralPolicy(Policy):
         Learned per-dimension log standard deviation (``loss="gaussian"``).
     greedy : bool
         Act with the most likely action (discrete) or the mean (continuous); otherwise sample.
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``net`` is not a torch module, ``discrete`` or ``greedy`` not a bool, or
+        ``log_std`` not a finite vector; the methods raise a :class:`ValueError` for
+        observations that are not finite or (with a :class:`Standardizer` first) not of the
+        training observations' width.
     """
 
     net: nn.Module
@@ -109,9 +153,27 @@ class NeuralPolicy(Policy):
     log_std: np.ndarray | None = None
     greedy: bool = True
 
+    def __post_init__(self) -> None:
+        if not isinstance(self.net, nn.Module):
+            raise TypeError(f"net must be a torch.nn.Module, got {type(self.net).__name__}")
+        for name in ("discrete", "greedy"):
+            if not isinstance(getattr(self, name), bool | np.bool_):
+                raise TypeError(f"{name} must be a bool, got {getattr(self, name)!r}")
+        if self.log_std is not None:
+            as_finite_array(self.log_std, "log_std", ndim=1)
+        first = next(iter(self.net.children()), self.net)
+        self._obs_dim = len(first.mean) if isinstance(first, Standardizer) else None
+
     def _forward(self, obs) -> torch.Tensor:
+        x = np.asarray(obs, dtype=np.float32)
+        as_finite_array(x, "obs")
+        if self._obs_dim is not None and x.shape[-1:] != (self._obs_dim,):
+            raise ValueError(
+                f"obs must have {self._obs_dim} features (the training observations'), "
+                f"got shape {x.shape}"
+            )
         with torch.no_grad():
-            return self.net(torch.as_tensor(np.asarray(obs, dtype=np.float32)))
+            return self.net(torch.as_tensor(x))
 
     def probs(self, obs) -> np.ndarray:
         """:math:`\\pi_\\theta(\\cdot \\mid s)` for a batch of observations, shape (n, A) (discrete

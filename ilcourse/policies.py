@@ -32,7 +32,14 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from ._validation import as_finite_array, check_distribution_rows, check_index_array
+from ._validation import (
+    as_finite_array,
+    check_callable,
+    check_distribution_rows,
+    check_index_array,
+    check_int,
+    check_probability,
+)
 
 
 @runtime_checkable
@@ -64,12 +71,11 @@ def needs_rng(rng: np.random.Generator | None, who: str) -> np.random.Generator:
 
 def uniform_policy(n_states: int, n_actions: int) -> np.ndarray:
     """The uniformly random policy (S, A), :math:`\\pi(a \\mid s) = 1/|\\mathcal A|`."""
-    if n_states < 1 or n_actions < 1:
-        raise ValueError(f"n_states and n_actions must be positive, got {n_states} and {n_actions}")
+    n_states, n_actions = check_int(n_states, "n_states"), check_int(n_actions, "n_actions")
     return np.full((n_states, n_actions), 1.0 / n_actions)
 
 
-def as_policy_matrix(policy, n_states: int, n_actions: int) -> np.ndarray:
+def as_policy_matrix(policy, n_states: int, n_actions: int, name: str = "policy") -> np.ndarray:
     """Return ``policy`` as a validated row-stochastic (S, A) matrix.
 
     Parameters
@@ -79,26 +85,29 @@ def as_policy_matrix(policy, n_states: int, n_actions: int) -> np.ndarray:
         :class:`TabularPolicy` (its :attr:`~TabularPolicy.matrix`).
     n_states, n_actions : int
         The expected S and A.
+    name : str
+        The argument's name in error messages.
 
     Raises
     ------
     ValueError
         On a wrong shape, an action out of range, or a row that does not sum to 1.
     """
+    n_states, n_actions = check_int(n_states, "n_states"), check_int(n_actions, "n_actions")
     if isinstance(policy, TabularPolicy):
         policy = policy.matrix
     arr = np.asarray(policy)
     if arr.ndim == 1:
         if arr.shape != (n_states,):
-            raise ValueError(f"policy of actions must have shape ({n_states},), got {arr.shape}")
-        actions = check_index_array(arr, "policy", n_actions)
+            raise ValueError(f"{name} of actions must have shape ({n_states},), got {arr.shape}")
+        actions = check_index_array(arr, name, n_actions)
         out = np.zeros((n_states, n_actions))
         out[np.arange(n_states), actions] = 1.0
         return out
-    pi = as_finite_array(arr, "policy", ndim=2)
+    pi = as_finite_array(arr, name, ndim=2)
     if pi.shape != (n_states, n_actions):
-        raise ValueError(f"policy matrix must have shape ({n_states}, {n_actions}), got {pi.shape}")
-    check_distribution_rows(pi, "policy")
+        raise ValueError(f"{name} matrix must have shape ({n_states}, {n_actions}), got {pi.shape}")
+    check_distribution_rows(pi, name)
     return pi
 
 
@@ -132,9 +141,9 @@ class TabularPolicy(Policy):
         if arr.ndim == 1:
             if n_actions is None:
                 raise ValueError("n_actions is required when table is a vector of actions")
-            self.table = as_policy_matrix(arr, arr.shape[0], n_actions)
+            self.table = as_policy_matrix(arr, arr.shape[0], n_actions, name="table")
         elif arr.ndim == 2:
-            self.table = as_policy_matrix(arr, *arr.shape)
+            self.table = as_policy_matrix(arr, *arr.shape, name="table")
         else:
             raise ValueError(f"table must have shape (S, A) or (S,), got {arr.shape}")
         self.greedy = bool(greedy)
@@ -245,7 +254,7 @@ class DiscretizedPolicy(Policy):
 
     def __init__(self, table, discretizer) -> None:
         self.table = table if isinstance(table, TabularPolicy) else TabularPolicy(table)
-        self.discretizer = discretizer
+        self.discretizer = check_callable(discretizer, "discretizer")
 
     @property
     def greedy(self) -> bool:
@@ -343,7 +352,7 @@ class FunctionPolicy(Policy):
     """Wrap a plain deterministic function ``obs -> action`` as a :class:`Policy`."""
 
     def __init__(self, fn: Callable[[Any], Any]) -> None:
-        self.fn = fn
+        self.fn = check_callable(fn, "fn")
 
     def act(self, obs, rng: np.random.Generator | None = None):
         return self.fn(obs)
@@ -357,9 +366,7 @@ class UniformPolicy(Policy):
     baseline."""
 
     def __init__(self, n_actions: int) -> None:
-        if int(n_actions) != n_actions or n_actions < 1:
-            raise ValueError(f"n_actions must be a positive integer, got {n_actions!r}")
-        self.n_actions = int(n_actions)
+        self.n_actions = check_int(n_actions, "n_actions")
 
     def probs(self, obs) -> np.ndarray:
         return np.full((len(np.atleast_1d(obs)), self.n_actions), 1.0 / self.n_actions)
@@ -388,7 +395,7 @@ class _ActOnly(Policy):
             self.inner.reset()
 
 
-def as_policy(policy, n_actions: int | None = None) -> Policy:
+def as_policy(policy, n_actions: int | None = None, name: str = "policy") -> Policy:
     """Turn a table, a matrix, a :class:`Policy` or a plain function into a :class:`Policy`.
 
     Parameters
@@ -399,25 +406,36 @@ def as_policy(policy, n_actions: int | None = None) -> Policy:
         ``obs -> action``.
     n_actions : int, optional
         Number of actions, for a table of actions (default: the largest action + 1).
+    name : str
+        The argument's name in error messages (e.g. ``"expert_policy"``).
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``policy`` is none of these, or a table that is not a policy.
     """
     if isinstance(policy, Policy):
         return policy
     if isinstance(policy, np.ndarray | list | tuple):
         arr = np.asarray(policy)
-        if arr.size == 0:
+        if arr.size == 0 or arr.ndim > 3:
             raise ValueError(
-                "policy is empty: give (S,) actions, (S, A) or (H, S, A) probabilities"
+                f"{name} must be (S,) actions, (S, A) or (H, S, A) probabilities, "
+                f"got shape {arr.shape}"
             )
-        if arr.ndim == 1:
-            return TabularPolicy(arr, n_actions if n_actions is not None else int(arr.max()) + 1)
         if arr.ndim == 3:
+            check_distribution_rows(as_finite_array(arr, name, ndim=3), name)
             return TimeIndexedPolicy(arr)
-        return TabularPolicy(arr)
+        if arr.ndim == 1:
+            if n_actions is None:  # the largest action + 1
+                n_actions = int(check_index_array(arr, name, np.iinfo(np.int64).max).max()) + 1
+            return TabularPolicy(as_policy_matrix(arr, arr.shape[0], n_actions, name))
+        return TabularPolicy(as_policy_matrix(arr, *arr.shape, name))
     if hasattr(policy, "act"):
         return _ActOnly(policy)
     if callable(policy):
         return FunctionPolicy(policy)
-    raise TypeError(f"policy must be a Policy, an array or a callable, got {type(policy).__name__}")
+    raise TypeError(f"{name} must be a Policy, an array or a callable, got {type(policy).__name__}")
 
 
 def mix_with_uniform(policy, n_actions: int, epsilon: float) -> np.ndarray:
@@ -427,8 +445,7 @@ def mix_with_uniform(policy, n_actions: int, epsilon: float) -> np.ndarray:
 
     Chapter 0 uses it as the simplest imperfect imitator of an expert.
     """
-    if not 0 <= epsilon <= 1:
-        raise ValueError(f"epsilon must lie in [0, 1], got {epsilon!r}")
+    epsilon = check_probability(epsilon, "epsilon")
     arr = np.asarray(policy.matrix if isinstance(policy, TabularPolicy) else policy)
     pi = as_policy_matrix(arr, arr.shape[0], n_actions)
     return (1 - epsilon) * pi + epsilon / n_actions

@@ -25,19 +25,25 @@ A quiz file looks like this (math in ``$...$`` is typeset by MathJax)::
         feedback_wrong: Square it.
 
 A *single* question has exactly one correct choice, a *multiple* one at least one; every
-choice carries feedback. :func:`load_quiz` validates a file and raises
-:class:`QuizFormatError` naming the file, the question and the field at fault.
-:func:`show_quiz` renders the quiz as HTML and JavaScript (jupyterquiz), which answers
-with immediate feedback in a live kernel and in the static book alike, with no network:
-the questions are embedded in the page.
+choice carries feedback; a numeric answer and its tolerance are finite numbers.
+:func:`load_quiz` validates a file and raises :class:`QuizFormatError` naming the file, the
+question and the field at fault. :func:`show_quiz` renders the quiz as HTML and JavaScript
+(jupyterquiz), which answers with immediate feedback in a live kernel and in the static book
+alike, with no network: the questions are embedded in the page. The texts are plain text
+and math, never HTML: whatever a browser would read as markup is escaped first.
 """
 
 from __future__ import annotations
 
+import math
 import random
+import re
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+from ._validation import check_int, check_real
 
 QUIZ_DIR = Path(__file__).resolve().parent.parent / "quizzes"
 TYPES = ("single", "multiple", "numeric")
@@ -76,11 +82,20 @@ class Quiz:
 
 
 def quiz_path(chapter: int) -> Path:
-    """The quiz file of ``chapter`` (``quizzes/NN_*.yaml``)."""
-    matches = sorted(QUIZ_DIR.glob(f"{int(chapter):02d}_*.yaml"))
+    """The quiz file of ``chapter`` (``quizzes/NN_*.yaml``).
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``chapter`` is not a non-negative integer.
+    FileNotFoundError
+        If there is not exactly one quiz file for ``chapter``.
+    """
+    chapter = check_int(chapter, "chapter", minimum=0)
+    matches = sorted(QUIZ_DIR.glob(f"{chapter:02d}_*.yaml"))
     if len(matches) != 1:
         raise FileNotFoundError(
-            f"expected one quiz file quizzes/{int(chapter):02d}_*.yaml, found {len(matches)}"
+            f"expected one quiz file quizzes/{chapter:02d}_*.yaml, found {len(matches)}"
         )
     return matches[0]
 
@@ -91,13 +106,18 @@ def load_quiz(path: str | Path) -> Quiz:
     Raises
     ------
     QuizFormatError
-        With the file name, the question (by id or position) and the field that is wrong.
+        With the file name, the question (by id or position) and the field that is wrong;
+        also for a file that is not UTF-8 text or not valid YAML.
+    FileNotFoundError
+        If there is no file at ``path`` (the message gives the path).
     """
     import yaml
 
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as err:
+        raise QuizFormatError(f"{path.name}: not UTF-8 text ({err})") from err
     except yaml.YAMLError as err:
         raise QuizFormatError(f"{path.name}: not valid YAML ({err})") from err
     where = path.name
@@ -137,16 +157,16 @@ def _question(q: Any, where: str) -> Question:
     if extra:
         raise QuizFormatError(f"{where}: unknown field(s) {sorted(extra)} for a {qtype} question")
     if qtype == "numeric":
-        answer = _field(q, "answer", (int, float), where)
-        tol = _field(q, "tolerance", (int, float), where)
+        answer = _finite(q, "answer", where)
+        tol = _finite(q, "tolerance", where)
         if tol < 0:
             raise QuizFormatError(f"{where}: field 'tolerance' must be non-negative")
         return Question(
             qid,
             qtype,
             text,
-            answer=float(answer),
-            tolerance=float(tol),
+            answer=answer,
+            tolerance=tol,
             feedback_correct=_field(q, "feedback_correct", str, where),
             feedback_wrong=_field(q, "feedback_wrong", str, where),
             explanation=explanation,
@@ -180,6 +200,15 @@ def _choice(c: Any, where: str) -> Choice:
     )
 
 
+def _finite(q: dict, name: str, where: str) -> float:
+    """The number in field ``name`` as a float; YAML's ``.nan`` and ``.inf`` are errors."""
+    value = _field(q, name, (int, float), where)
+    number = float(value) if abs(value) <= sys.float_info.max else math.inf  # huge integers too
+    if not math.isfinite(number):
+        raise QuizFormatError(f"{where}: field {name!r} must be a finite number, got {value!r}")
+    return number
+
+
 def _field(d: dict, name: str, kind, where: str, required: bool = True):
     if name not in d or d[name] is None:
         if required:
@@ -200,7 +229,7 @@ def _field(d: dict, name: str, kind, where: str, required: bool = True):
 
 
 def to_jupyterquiz(quiz: Quiz) -> list[dict]:
-    """The quiz in jupyterquiz's JSON question format."""
+    """The quiz in jupyterquiz's JSON question format, every text escaped (:func:`escape_text`)."""
     out = []
     for q in quiz.questions:
         extra = f" {q.explanation}" if q.explanation else ""
@@ -211,28 +240,42 @@ def to_jupyterquiz(quiz: Quiz) -> list[dict]:
                     "type": "range",
                     "range": [lo, hi + 1e-12],
                     "correct": True,
-                    "feedback": q.feedback_correct + extra,
+                    "feedback": escape_text(q.feedback_correct + extra),
                 },
-                {"type": "default", "feedback": q.feedback_wrong},
+                {"type": "default", "feedback": escape_text(q.feedback_wrong)},
             ]
-            out.append({"question": q.question, "type": "numeric", "answers": answers})
+            out.append({"question": escape_text(q.question), "type": "numeric", "answers": answers})
         else:
             answers = [
                 {
-                    "answer": c.text,
+                    "answer": escape_text(c.text),
                     "correct": c.correct,
-                    "feedback": c.feedback + (extra if c.correct else ""),
+                    "feedback": escape_text(c.feedback + (extra if c.correct else "")),
                 }
                 for c in q.choices
             ]
             out.append(
                 {
-                    "question": q.question,
+                    "question": escape_text(q.question),
                     "type": "multiple_choice" if q.type == "single" else "many_choice",
                     "answers": answers,
                 }
             )
     return out
+
+
+# What a browser reads as markup in jupyterquiz's texts (set as innerHTML): "<" opening a tag,
+# an end tag or a comment, "&" opening a character reference, and "](" of the "[text](url)"
+# links jupyterquiz makes. Any other "<", ">" or "&" (as in "$\log D < 0$", "Ross & Bagnell")
+# already shows as itself, so the quiz files' texts reach the page unchanged.
+_MARKUP = re.compile(r"<(?=[A-Za-z/!?])|&(?=[A-Za-z0-9#])|\](?=\()")
+_ENTITIES = {"<": "&lt;", "&": "&amp;", "]": "&#93;"}
+
+
+def escape_text(text: str) -> str:
+    """``text`` (plain text and ``$...$`` math) escaped so that the page shows it as written:
+    ``<b>`` appears as the three characters, never as HTML."""
+    return _MARKUP.sub(lambda m: _ENTITIES[m.group()], text)
 
 
 def show_quiz(chapter: int) -> None:
@@ -300,24 +343,57 @@ def record_answers(chapter: int, answers: dict[str, Any]) -> QuizAnswers:
 
     ``answers`` maps question ids to: the number (1, 2, ...) of the chosen choice for a
     single-choice question, a list of numbers for a multiple-choice one, a number for a
-    numeric one. Unknown ids raise; unanswered questions count as not answered.
+    numeric one. Unanswered questions count as not answered.
+
+    Raises
+    ------
+    TypeError
+        If ``answers`` is not a dict, or an answer is of the wrong kind (a choice that is not
+        an integer, a numeric answer that is not a number); the message names the question.
+    ValueError
+        If ``answers`` has an id the quiz does not have, a choice number out of range, an
+        empty list of choices or a NaN or infinite numeric answer.
     """
     quiz = load_quiz(quiz_path(chapter))
+    if not isinstance(answers, dict):
+        raise TypeError(
+            f"answers must be a dict of question ids to answers, got {type(answers).__name__}"
+        )
     by_id = {q.id: q for q in quiz.questions}
     unknown = set(answers) - set(by_id)
     if unknown:
         raise ValueError(
-            f"quiz {chapter} has no question(s) {sorted(unknown)}; ids: {sorted(by_id)}"
+            f"answers: quiz {chapter} has no question(s) {sorted(map(str, unknown))}; "
+            f"ids: {sorted(by_id)}"
         )
+    for qid, given in answers.items():
+        _check_answer(by_id[qid], given, f"answers[{qid!r}]")
     correct, wrong = [], []
     for qid, given in answers.items():
         (correct if _is_correct(by_id[qid], given) else wrong).append(qid)
     return QuizAnswers(quiz.chapter, tuple(correct), tuple(wrong), len(quiz.questions))
 
 
+def _check_answer(q: Question, given: Any, name: str) -> None:
+    if q.type == "numeric":
+        check_real(given, name)
+        return
+    many = q.type == "multiple" and isinstance(given, list | tuple | set)
+    chosen = list(given) if many else [given]
+    if not chosen:
+        raise ValueError(
+            f"{name} is empty: choose at least one of the choices 1 to {len(q.choices)}"
+        )
+    for choice in chosen:
+        if not 1 <= check_int(choice, name, minimum=None) <= len(q.choices):
+            raise ValueError(
+                f"{name} must be a choice number from 1 to {len(q.choices)}, got {choice}"
+            )
+
+
 def _is_correct(q: Question, given: Any) -> bool:
     if q.type == "numeric":
-        return isinstance(given, int | float) and abs(float(given) - q.answer) <= q.tolerance
+        return abs(float(given) - q.answer) <= q.tolerance
     right = {i + 1 for i, c in enumerate(q.choices) if c.correct}
     chosen = (
         {given}

@@ -61,8 +61,10 @@ class Registry(Generic[T]):
         return sorted(m.name for m in pkgutil.iter_modules(path) if re.match(r"ch\d\d_", m.name))
 
     def get(self, name: str) -> T:
-        """The entry ``name``; a ``KeyError`` lists the known names."""
+        """The entry ``name``; a ``KeyError`` naming the argument lists the known names."""
+        if not isinstance(name, str):
+            raise TypeError(f"name must be a str, got {type(name).__name__}")
         entries = self.entries()
         if name not in entries:
-            raise KeyError(f"no {self.kind} named {name!r}; known: {', '.join(entries)}")
+            raise KeyError(f"name: no {self.kind} named {name!r}; known: {', '.join(entries)}")
         return entries[name]

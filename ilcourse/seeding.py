@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._validation import check_int
+
 Seed = int | np.random.SeedSequence | None
 
 
@@ -38,14 +40,13 @@ def seed_sequence(seed: Seed) -> np.random.SeedSequence:
 def spawn(seed: Seed, n: int) -> list[np.random.SeedSequence]:
     """``n`` independent child seeds of ``seed``, in a fixed order; the same on every call
     (``spawn(seed, n)[:k] == spawn(seed, k)``)."""
-    if int(n) != n or n < 1:
-        raise ValueError(f"n must be a positive integer, got {n!r}")
+    n = check_int(n, "n")
     parent = seed_sequence(seed)
     return [
         np.random.SeedSequence(
             parent.entropy, spawn_key=(*parent.spawn_key, i), pool_size=parent.pool_size
         )
-        for i in range(int(n))
+        for i in range(n)
     ]
 
 

@@ -72,7 +72,7 @@ def test_bad_demos_raise_clear_errors(args, message):
 
 
 def test_negative_smoothing_is_rejected():
-    with pytest.raises(ValueError, match="smoothing must be a finite non-negative number"):
+    with pytest.raises(ValueError, match=r"^smoothing must"):
         behavioral_clone_tabular([(0, 0)], 1, 1, smoothing=-1)
 
 

@@ -352,5 +352,5 @@ def test_the_least_squares_chunk_regressor_averages_two_modes():
     assert np.abs(pred[..., 0]).max() < 0.5
     with pytest.raises(ValueError, match="windows must be"):
         model.predict(np.zeros((3, 2)))
-    with pytest.raises(ValueError, match="pred_horizon must be positive"):
+    with pytest.raises(ValueError, match="pred_horizon must be a positive integer"):
         fit_chunk_regressor(demos, pred_horizon=0)

@@ -137,7 +137,7 @@ def test_expert_prob_is_the_probability_of_executing_the_expert():
     )
     assert abs(never_acts["calls"] / 4000 - 0.5) < 0.03  # the learner acts in half the steps
     assert [h["expert_prob"] for h in halves.history[1:]] == [0.5] * 10
-    with pytest.raises(ValueError, match="expert_prob must lie in"):
+    with pytest.raises(ValueError, match="expert_prob in round 1 must lie in"):
         dagger(
             TrackEnv(SPEC),
             TrackExpert(SPEC),
@@ -174,7 +174,7 @@ def test_smile_weights_and_expert_probabilities_match_the_formula_exactly():
         assert [expert_probability(k, rate) for k in (1, 2, 3)] == [1.0, 1 - rate, (1 - rate) ** 2]
     with pytest.raises(ValueError, match="mixing_rate must lie"):
         smile_weights(3, 0.0)
-    with pytest.raises(ValueError, match="numbered from 1"):
+    with pytest.raises(ValueError, match="k must be a positive integer"):
         expert_probability(0, 0.5)
 
 

@@ -60,7 +60,7 @@ def test_gymnasium_api_and_termination():
     for _t in range(5):
         *_, terminated, truncated, _ = env.step(3)  # bump into the left edge
     assert truncated and not terminated
-    with pytest.raises(ValueError, match="action must be in"):
+    with pytest.raises(ValueError, match="action must lie in"):
         env.step(7)
     assert "@" in env.render()
 

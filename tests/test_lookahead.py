@@ -37,7 +37,7 @@ def test_the_planner_sees_only_reward_within_its_depth():
 def test_bad_inputs_are_rejected():
     mdp = heatmap_world().mdp
     for depth in (0, -1, 2.5, True):
-        with pytest.raises(ValueError, match="depth"):
+        with pytest.raises((TypeError, ValueError), match="depth"):
             lookahead_q(mdp, depth)
     with pytest.raises(ValueError, match="leaf_value"):
         lookahead_q(mdp, 2, leaf_value=np.zeros(3))

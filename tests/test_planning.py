@@ -164,5 +164,5 @@ def test_the_uniform_policy_is_a_distribution_and_scores_the_average_of_the_acti
     assert policy_return(mdp, pi) == pytest.approx(
         np.mean([0, 1, 2, 3]) / (1 - 0.5)
     )  # staying put, paying the mean reward of state 0
-    with pytest.raises(ValueError, match="n_states and n_actions must be positive"):
+    with pytest.raises(ValueError, match="n_states must be a positive integer"):
         uniform_policy(0, 4)

@@ -92,7 +92,7 @@ def test_as_policy_adapts_objects_that_only_act():
     policy = as_policy(OnlyAct())
     assert isinstance(policy, Policy)
     np.testing.assert_array_equal(policy.act_batch(np.zeros(3)), [1, 1, 1])
-    with pytest.raises(ValueError, match="policy is empty"):
+    with pytest.raises(ValueError, match=r"policy must be .* got shape \(0,\)"):
         as_policy(np.array([]))
     with pytest.raises(TypeError, match="policy must be a Policy"):
         as_policy(3)

@@ -267,5 +267,5 @@ def test_forward_passes_take_policy_objects_and_one_horizon_name():
         policy_evaluation(mdp, mixture),
         0.5 * policy_evaluation(mdp, pi) + 0.5 * policy_evaluation(mdp, pi_t[1]),
     )
-    with pytest.raises(ValueError, match="horizon must be non-negative"):
+    with pytest.raises(ValueError, match="horizon must be a non-negative integer"):
         state_distributions(mdp, pi, -1)

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validation import as_finite_array, check_nonempty
+
 
 def state_distances(states, reference, scale) -> np.ndarray:
     """The 1-D Wasserstein distance between two samples in each state dimension, divided by that
@@ -22,9 +24,9 @@ def state_distances(states, reference, scale) -> np.ndarray:
     )  # scipy.stats takes a while to import; only this function needs it
 
     states, reference, scale = (
-        np.asarray(states, dtype=float),
-        np.asarray(reference, dtype=float),
-        np.asarray(scale, dtype=float),
+        check_nonempty(as_finite_array(states, "states"), "states", "state"),
+        check_nonempty(as_finite_array(reference, "reference"), "reference", "state"),
+        as_finite_array(scale, "scale"),
     )
     if states.ndim != 2 or reference.ndim != 2 or states.shape[1] != reference.shape[1]:
         raise ValueError(

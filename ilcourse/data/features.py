@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from .._validation import as_finite_array, check_index_array
+from .._validation import as_finite_array, check_discount, check_index_array
 from .trajectory import as_demonstrations
 
 
@@ -47,8 +47,7 @@ def trajectory_features(
         Row :math:`i` is :math:`\\Phi(\\tau_i)`.
     """
     data = as_demonstrations(demos)
-    if not 0 < gamma <= 1:
-        raise ValueError(f"gamma must lie in (0, 1], got {gamma!r}")
+    gamma = check_discount(gamma)
     F = as_finite_array(features, "features", ndim=(2, 3))
     states = check_index_array(data.states, "demos states", F.shape[0])
     rows, weights = data.episode_ids, gamma ** data.time_steps.astype(float)

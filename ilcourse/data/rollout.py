@@ -10,11 +10,17 @@ stream. Every episode starts with the policy's ``reset()``.
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
+from .._validation import check_index_array, check_int, check_optional_int
 from ..policies import Policy, as_policy
 from ..seeding import Seed, as_int, spawn
 from .trajectory import Demonstrations, Trajectory
+
+UNLIMITED_STEPS = 100_000
+"""Steps after which an episode without ``max_steps`` is stopped as an error (no time limit)."""
 
 
 def rollout(
@@ -33,7 +39,9 @@ def rollout(
         Number of episodes.
     max_steps : int, optional
         Cut every episode after this many steps (in addition to the environment's own
-        time limit); such an episode is marked ``truncated``.
+        time limit); such an episode is marked ``truncated``. Without it, an episode that
+        has not ended after ``UNLIMITED_STEPS`` steps is an error (the environment has no
+        time limit), not a hang.
     seed : int or numpy.random.SeedSequence, optional
         Seed of the whole run; ``None`` draws fresh entropy.
 
@@ -41,10 +49,15 @@ def rollout(
     -------
     Demonstrations
         One :class:`Trajectory` per episode, in order.
+
+    Raises
+    ------
+    TypeError, ValueError
+        On a count that is not a positive integer, a bad seed or policy, or an action
+        outside a discrete action space (naming the step).
     """
-    if int(n_episodes) != n_episodes or n_episodes < 1:
-        raise ValueError(f"n_episodes must be a positive integer, got {n_episodes!r}")
-    _check_max_steps(max_steps)
+    n_episodes = check_int(n_episodes, "n_episodes")
+    max_steps = check_optional_int(max_steps, "max_steps")
     pi, env_seed, rng = _start(env, policy, seed)
     episodes = [
         _episode(env, pi, rng, max_steps, env_seed if i == 0 else None) for i in range(n_episodes)
@@ -60,8 +73,7 @@ def rollout_steps(env, policy, n_steps: int, seed: Seed = None) -> Demonstration
     budget ends inside it: it is then marked ``truncated`` and its ``info`` has
     ``"max_steps_reached": True``.
     """
-    if int(n_steps) != n_steps or n_steps < 1:
-        raise ValueError(f"n_steps must be a positive integer, got {n_steps!r}")
+    n_steps = check_int(n_steps, "n_steps")
     pi, env_seed, rng = _start(env, policy, seed)
     episodes, count = [], 0
     while count < n_steps:
@@ -77,9 +89,16 @@ def finished(demos: Demonstrations) -> Demonstrations:
     return Demonstrations(t for t in demos if not t.info.get("max_steps_reached", False))
 
 
-def _check_max_steps(max_steps: int | None) -> None:
-    if max_steps is not None and (int(max_steps) != max_steps or max_steps < 1):
-        raise ValueError(f"max_steps must be a positive integer or None, got {max_steps!r}")
+def _checked_action(space, action, t: int):
+    """``action``, after checking it lies in a discrete action space ``{0, ..., n-1}``."""
+    n = getattr(space, "n", None)
+    if n is None or isinstance(action, numbers.Integral) and 0 <= action < n:
+        return action
+    try:
+        check_index_array(action, "action", int(n))
+    except ValueError as err:
+        raise ValueError(f"the policy's action at step {t} is invalid: {err}") from None
+    return action
 
 
 def _start(env, policy, seed: Seed) -> tuple[Policy, int, np.random.Generator]:
@@ -96,7 +115,12 @@ def _episode(
     observations, actions, rewards = [obs], [], []
     terminated = truncated = False
     while not (terminated or truncated):
-        action = pi.act(obs, rng)
+        action = _checked_action(env.action_space, pi.act(obs, rng), len(actions))
+        if max_steps is None and len(actions) >= UNLIMITED_STEPS:
+            raise ValueError(
+                f"the episode has not ended after {UNLIMITED_STEPS} steps: the environment "
+                "has no time limit; pass max_steps (or wrap it in gymnasium's TimeLimit)"
+            )
         obs, reward, terminated, truncated, info = env.step(action)
         observations.append(obs)
         actions.append(action)

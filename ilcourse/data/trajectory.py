@@ -20,6 +20,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._validation import check_real
+
 
 @dataclass(frozen=True)
 class Trajectory:
@@ -66,7 +68,7 @@ class Trajectory:
     def from_pairs(cls, pairs) -> Trajectory:
         """A trajectory from a sequence of (state, action) pairs: no final state, no rewards."""
         pairs = list(pairs)
-        if not pairs or any(np.ndim(p) != 1 or len(p) != 2 for p in map(np.asarray, pairs)):
+        if not pairs or not all(map(_is_pair, pairs)):
             raise ValueError(
                 "a trajectory of pairs must be a non-empty sequence of (state, action) pairs"
             )
@@ -102,6 +104,7 @@ class Trajectory:
             raise ValueError(
                 "this trajectory has no rewards (it was built from (state, action) pairs)"
             )
+        gamma = check_real(gamma, "gamma", low=0.0, high=1.0)
         return float(np.sum(self.rewards * gamma ** np.arange(len(self))))
 
 
@@ -203,7 +206,7 @@ def as_demonstrations(data, name: str = "demos") -> Demonstrations:
         )
     if all(isinstance(t, Trajectory) for t in items):
         return Demonstrations(items)
-    if all(np.ndim(p) == 1 and len(p) == 2 and np.ndim(p[0]) == 0 for p in items):
+    if all(map(_is_pair, items)):
         return Demonstrations([Trajectory.from_pairs(items)])
     try:
         return Demonstrations(
@@ -214,6 +217,14 @@ def as_demonstrations(data, name: str = "demos") -> Demonstrations:
             f"{name} must be Demonstrations, (states, actions), (state, action) pairs "
             f"or trajectories of pairs: {err}"
         ) from None
+
+
+def _is_pair(p) -> bool:
+    """Whether ``p`` is one (state, action) pair of two scalars."""
+    try:
+        return len(p) == 2 and np.ndim(p[0]) == 0 and np.ndim(p[1]) == 0
+    except (TypeError, ValueError):  # not a sequence, or a ragged one
+        return False
 
 
 def _concat(parts: list[np.ndarray]) -> np.ndarray:

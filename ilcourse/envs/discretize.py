@@ -11,6 +11,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .._validation import as_finite_array, check_int
+
 
 class Discretizer:
     """Uniform bins per observation dimension.
@@ -30,16 +32,16 @@ class Discretizer:
     """
 
     def __init__(self, low: Sequence[float], high: Sequence[float], bins: Sequence[int]) -> None:
-        self.low = np.asarray(low, dtype=float)
-        self.high = np.asarray(high, dtype=float)
-        self.bins = np.asarray(bins, dtype=int)
+        self.low = as_finite_array(low, "low", ndim=1)
+        self.high = as_finite_array(high, "high", ndim=1)
+        self.bins = np.array([check_int(b, "bins") for b in np.atleast_1d(bins)], dtype=int)
         if not (self.low.shape == self.high.shape == self.bins.shape) or self.low.ndim != 1:
             raise ValueError(
                 "low, high and bins must be 1-D of equal length, got "
                 f"{self.low.shape}, {self.high.shape}, {self.bins.shape}"
             )
-        if np.any(self.high <= self.low) or np.any(self.bins < 1):
-            raise ValueError("every dimension needs high > low and at least one bin")
+        if np.any(self.high <= self.low):
+            raise ValueError(f"every dimension needs high > low, got low={low!r}, high={high!r}")
         self.width = (self.high - self.low) / self.bins
 
     @property
@@ -49,8 +51,8 @@ class Discretizer:
 
     def cells(self, obs) -> np.ndarray:
         """Per-dimension bin indices of one observation (shape (d,)) or a batch (shape (n, d))."""
-        obs = np.asarray(obs, dtype=float)
-        if obs.shape[-1] != len(self.bins):
+        obs = as_finite_array(obs, "obs")
+        if obs.ndim == 0 or obs.shape[-1] != len(self.bins):
             raise ValueError(
                 f"obs must have {len(self.bins)} components on its last axis, got shape {obs.shape}"
             )
@@ -73,6 +75,7 @@ class Discretizer:
 
 def track_discretizer(spec, n_bins: int = 24) -> Discretizer:
     """Cells (t, x) of the winding road: one per time step and ``n_bins`` lateral bins."""
+    n_bins = check_int(n_bins, "n_bins")
     return Discretizer(
         low=[0, -spec.x_max], high=[spec.horizon, spec.x_max], bins=[spec.horizon, n_bins]
     )
@@ -80,4 +83,5 @@ def track_discretizer(spec, n_bins: int = 24) -> Discretizer:
 
 def mountain_car_discretizer(n_bins: int = 20) -> Discretizer:
     """An ``n_bins x n_bins`` grid over MountainCar's (position, velocity) box."""
+    n_bins = check_int(n_bins, "n_bins")
     return Discretizer(low=[-1.2, -0.07], high=[0.6, 0.07], bins=[n_bins, n_bins])

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from .._validation import as_finite_array
+from .._validation import as_finite_array, check_index_array, check_int, check_real
 from ..tabular.mdp import TabularMDP
 
 ACTION_NAMES = ("up", "right", "down", "left")
@@ -71,13 +71,14 @@ class GridWorld:
 
     def __post_init__(self) -> None:
         r = as_finite_array(self.cell_reward, "cell_reward", ndim=2)
+        if r.size == 0:
+            raise ValueError(f"cell_reward is empty (shape {r.shape}): a world needs a cell")
         shape = r.shape
         walls = _mask(self.walls, shape, "walls")
         terminals = _mask(self.terminals, shape, "terminals")
         if np.any(walls & terminals):
             raise ValueError("a cell cannot be both a wall and a terminal")
-        if not 0 <= self.slip < 1:
-            raise ValueError(f"slip must lie in [0, 1), got {self.slip!r}")
+        check_real(self.slip, "slip", low=0.0, high=1.0, high_open=True)
         free = ~walls & ~terminals
         start = (
             free.astype(float)
@@ -158,11 +159,14 @@ class GridWorld:
 
     def cell(self, s: int) -> tuple[int, int]:
         """The ``(row, col)`` of state ``s``."""
-        return divmod(int(s), self.shape[1])
+        return divmod(int(check_index_array(s, "s", self.mdp.n_states)), self.shape[1])
 
     def state(self, row: int, col: int) -> int:
         """The state index of cell ``(row, col)``."""
-        return int(row) * self.shape[1] + int(col)
+        row, col = check_int(row, "row", minimum=0), check_int(col, "col", minimum=0)
+        if row >= self.shape[0] or col >= self.shape[1]:
+            raise ValueError(f"(row, col) must lie in the {self.shape} grid, got {(row, col)}")
+        return row * self.shape[1] + col
 
     @property
     def terminal_states(self) -> np.ndarray:
@@ -199,7 +203,7 @@ class GridWorld:
         Feature ``j`` is 1 on the cells of macrocell ``j`` (numbered row by row).
         """
         n_rows, n_cols = self.shape
-        if size < 1 or n_rows % size or n_cols % size:
+        if n_rows % check_int(size, "size") or n_cols % size:
             raise ValueError(f"size must divide the grid shape {self.shape}, got {size}")
         rows, cols = np.divmod(np.arange(n_rows * n_cols), n_cols)
         index = (rows // size) * (n_cols // size) + cols // size

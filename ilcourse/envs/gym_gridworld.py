@@ -13,7 +13,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from .._validation import check_index_array
+from .._validation import check_index_array, check_instance, check_optional_int
 from .gridworld import GridWorld
 
 
@@ -39,8 +39,8 @@ class GridWorldEnv(gym.Env):
     metadata = {"render_modes": ["ansi"]}
 
     def __init__(self, world: GridWorld, max_episode_steps: int | None = 100) -> None:
-        self.world = world
-        self.max_episode_steps = max_episode_steps
+        self.world = check_instance(world, GridWorld, "world")
+        self.max_episode_steps = check_optional_int(max_episode_steps, "max_episode_steps")
         self.observation_space = gym.spaces.Discrete(world.mdp.n_states)
         self.action_space = gym.spaces.Discrete(world.mdp.n_actions)
         self._state: int | None = None
@@ -65,9 +65,8 @@ class GridWorldEnv(gym.Env):
         ``(obs, reward, terminated, truncated, info)``."""
         if self._state is None:
             raise RuntimeError("call reset() before step()")
-        if not self.action_space.contains(int(action)):
-            raise ValueError(f"action must be in [0, {self.action_space.n}), got {action!r}")
-        next_states, probs = self.world.mdp.next_state_distribution(self._state, int(action))
+        action = int(check_index_array(action, "action", self.action_space.n))
+        next_states, probs = self.world.mdp.next_state_distribution(self._state, action)
         s_next = int(
             next_states[
                 np.searchsorted(np.cumsum(probs), self.np_random.random(), side="right").clip(

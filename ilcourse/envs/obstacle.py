@@ -21,10 +21,20 @@ from dataclasses import dataclass
 import gymnasium as gym
 import numpy as np
 
+from .._validation import as_finite_array, check_instance, check_int, check_real
+
 
 @dataclass(frozen=True)
 class ObstacleSpec:
-    """Geometry of the task (shared by the environment, its expert and the figures)."""
+    """Geometry of the task (shared by the environment, its expert and the figures).
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``start``, ``goal`` or ``obstacle`` is not a finite point (x, y), ``start_spread``
+        is negative, ``goal_radius``, ``radius``, ``max_speed`` or ``arena`` not positive, or
+        ``max_episode_steps`` not a positive integer.
+    """
 
     start: tuple[float, float] = (0.0, -1.0)
     start_spread: float = 0.1
@@ -35,6 +45,15 @@ class ObstacleSpec:
     max_speed: float = 0.1
     max_episode_steps: int = 50
     arena: float = 1.5  # |x| and |y| beyond this end the episode as a collision
+
+    def __post_init__(self) -> None:
+        for name in ("start", "goal", "obstacle"):
+            if as_finite_array(getattr(self, name), name).shape != (2,):
+                raise ValueError(f"{name} must be a point (x, y), got {getattr(self, name)!r}")
+        check_real(self.start_spread, "start_spread", low=0.0)
+        for name in ("goal_radius", "radius", "max_speed", "arena"):
+            check_real(getattr(self, name), name, low=0.0, low_open=True)
+        check_int(self.max_episode_steps, "max_episode_steps")
 
     def collides(self, p) -> np.ndarray:
         """Whether positions (..., 2) are inside the obstacle or outside the arena."""
@@ -82,7 +101,7 @@ class ObstacleEnv(gym.Env):
     metadata = {"render_modes": []}
 
     def __init__(self, spec: ObstacleSpec | None = None) -> None:
-        self.task = spec or ObstacleSpec()
+        self.task = check_instance(spec, ObstacleSpec, "spec", optional=True) or ObstacleSpec()
         a = self.task.arena
         self.observation_space = gym.spaces.Box(-a, a, shape=(2,), dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)

@@ -28,6 +28,14 @@ from dataclasses import dataclass
 import gymnasium as gym
 import numpy as np
 
+from .._validation import (
+    as_finite_array,
+    check_index_array,
+    check_instance,
+    check_int,
+    check_optional_real,
+    check_real,
+)
 from ..data import Demonstrations, Trajectory
 from ..policies import as_policy
 from ..seeding import Seed, as_int, spawn
@@ -38,7 +46,14 @@ STEER = np.array([-1.0, 0.0, 1.0])  # discrete action a -> steering u
 @dataclass(frozen=True)
 class TrackSpec:
     """Geometry and noise of the road, shared by the environment, the fast simulator, the expert
-    and the discretisation: the start, the dynamics and the reward are its methods."""
+    and the discretisation: the start, the dynamics and the reward are its methods.
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``horizon`` is not a positive integer, ``amplitude`` not finite, ``noise``
+        negative, or ``period``, ``step`` or ``x_max`` not positive.
+    """
 
     horizon: int = 50
     amplitude: float = 1.0
@@ -46,6 +61,13 @@ class TrackSpec:
     step: float = 0.25
     noise: float = 0.05
     x_max: float = 3.0
+
+    def __post_init__(self) -> None:
+        check_int(self.horizon, "horizon")
+        check_real(self.amplitude, "amplitude")
+        check_real(self.noise, "noise", low=0.0)
+        for name in ("period", "step", "x_max"):
+            check_real(getattr(self, name), name, low=0.0, low_open=True)
 
     def centre(self, t) -> np.ndarray:
         """Lane centre :math:`y(t) = A \\sin(2\\pi t / P)`."""
@@ -78,6 +100,11 @@ class TrackEnv(gym.Env):
         Half-width :math:`w` of the uniform start around the lane centre.
     continuous : bool
         Continuous steering in [-1, 1] (``Box``) instead of three discrete actions.
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``spec`` is not a :class:`TrackSpec` or ``start_spread`` is negative or not finite.
     """
 
     metadata = {"render_modes": []}
@@ -85,10 +112,8 @@ class TrackEnv(gym.Env):
     def __init__(
         self, spec: TrackSpec | None = None, start_spread: float = 0.1, continuous: bool = False
     ) -> None:
-        self.track = spec or TrackSpec()
-        if start_spread < 0:
-            raise ValueError(f"start_spread must be non-negative, got {start_spread}")
-        self.start_spread = float(start_spread)
+        self.track = check_instance(spec, TrackSpec, "spec", optional=True) or TrackSpec()
+        self.start_spread = check_real(start_spread, "start_spread", low=0.0)
         self.continuous = continuous
         high = np.array([self.track.horizon, self.track.x_max], dtype=np.float32)
         self.observation_space = gym.spaces.Box(
@@ -106,7 +131,8 @@ class TrackEnv(gym.Env):
         super().reset(seed=seed)
         self._t = 0
         if options and "x" in options:
-            self._x = float(np.clip(options["x"], -self.track.x_max, self.track.x_max))
+            x0 = check_real(options["x"], "options['x']")
+            self._x = float(np.clip(x0, -self.track.x_max, self.track.x_max))
         else:
             self._x = self.track.start(self.np_random, self.start_spread)
         return self._obs(), {}
@@ -125,9 +151,10 @@ class TrackEnv(gym.Env):
             if not np.isfinite(u):
                 raise ValueError(f"action must be finite, got {action!r}")
             return float(np.clip(u, -1.0, 1.0))
-        if not self.action_space.contains(int(action)):
+        a = np.asarray(action)
+        if a.size != 1 or a.dtype.kind not in "iuf" or float(a.item()) not in (0.0, 1.0, 2.0):
             raise ValueError(f"action must be 0, 1 or 2, got {action!r}")
-        return float(STEER[int(action)])
+        return float(STEER[int(a.item())])
 
     def _obs(self) -> np.ndarray:
         return np.array([self._t, self._x], dtype=np.float32)
@@ -167,9 +194,17 @@ def simulate_track(
     -------
     Demonstrations
         One truncated :class:`~ilcourse.data.Trajectory` of ``spec.horizon`` steps per episode.
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``spec`` is not a :class:`TrackSpec`, ``n_episodes`` not a positive integer,
+        ``start_spread`` negative or ``start_x`` (when given) not finite.
     """
-    if int(n_episodes) != n_episodes or n_episodes < 1:
-        raise ValueError(f"n_episodes must be a positive integer, got {n_episodes!r}")
+    check_instance(spec, TrackSpec, "spec")
+    check_int(n_episodes, "n_episodes")
+    check_real(start_spread, "start_spread", low=0.0)
+    check_optional_real(start_x, "start_x")
     pi = as_policy(policy)
     env_seq, policy_seq = spawn(seed, 2)
     rng, policy_rng = np.random.default_rng(as_int(env_seq)), np.random.default_rng(policy_seq)
@@ -201,5 +236,9 @@ def simulate_track(
 
 
 def _steering(actions: np.ndarray) -> np.ndarray:
-    """Steering :math:`u` of a batch of discrete actions (n,) or continuous ones (n, 1)."""
-    return STEER[actions] if actions.ndim == 1 else np.clip(actions[:, 0], -1.0, 1.0)
+    """Steering :math:`u` of a batch of discrete actions (n,) or continuous ones (n, 1); other
+    actions (not 0, 1 or 2; NaN or infinite) are a :class:`ValueError`."""
+    if actions.ndim == 1:
+        return STEER[check_index_array(actions, "the policy's actions", len(STEER))]
+    as_finite_array(actions, "the policy's actions")
+    return np.clip(actions[:, 0], -1.0, 1.0)

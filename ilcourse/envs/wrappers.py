@@ -5,6 +5,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
+from .._validation import as_finite_array
 from .discretize import Discretizer
 
 
@@ -35,7 +36,9 @@ class UniformStart(gym.Wrapper):
 
     def __init__(self, env: gym.Env, low, high) -> None:
         super().__init__(env)
-        self.low, self.high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
+        self.low, self.high = as_finite_array(low, "low"), as_finite_array(high, "high")
+        if self.low.shape != self.high.shape or np.any(self.high < self.low):
+            raise ValueError(f"high must match low's shape and be >= low, got {low!r}, {high!r}")
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         _, info = self.env.reset(seed=seed, options=options)

@@ -12,11 +12,13 @@ from __future__ import annotations
 
 import inspect
 import json
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from .._validation import check_int
 from ..registry import Registry
 
 RESULTS = Path(__file__).parent / "results"
@@ -66,8 +68,19 @@ def registry() -> dict[str, Experiment]:
 
 
 def run(name: str, seed: int = 0, **options: Any) -> dict[str, Any]:
-    """Run the experiment ``name`` with ``seed`` (and any of its keyword ``options``)."""
+    """Run the experiment ``name`` with ``seed`` (and any of its keyword ``options``).
+
+    Raises
+    ------
+    KeyError
+        If there is no experiment ``name`` (the message lists the known names).
+    TypeError
+        If ``seed`` is not an integer, or an option is not one the experiment takes.
+    ValueError
+        If ``seed`` is negative.
+    """
     exp = _REGISTRY.get(name)
+    check_int(seed, "seed", minimum=0)
     unknown = sorted(set(options) - set(exp.options))
     if unknown:
         raise TypeError(
@@ -78,8 +91,16 @@ def run(name: str, seed: int = 0, **options: Any) -> dict[str, Any]:
 
 
 def stored(name: str) -> dict[str, Any]:
-    """The stored results of ``name``, written by ``python -m ilcourse reproduce NAME --store``."""
-    path = RESULTS / f"{name}.json"
+    """The stored results of ``name``, written by ``python -m ilcourse reproduce NAME --store``.
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not a plain experiment name (a path, or not a string).
+    FileNotFoundError
+        If no results are stored under ``name``.
+    """
+    path = _results_path(name)
     if not path.exists():
         raise FileNotFoundError(
             f"no stored results for {name!r} at {path}; "
@@ -89,8 +110,27 @@ def stored(name: str) -> dict[str, Any]:
 
 
 def store(name: str, results: dict[str, Any]) -> Path:
-    """Write ``results`` as the stored results of ``name`` and return the file's path."""
+    """Write ``results`` as the stored results of ``name`` and return the file's path.
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not a plain experiment name.
+    TypeError
+        If ``results`` is not a dict (or holds values JSON cannot write).
+    """
+    path = _results_path(name)
+    if not isinstance(results, dict):
+        raise TypeError(f"results must be a dict, got {type(results).__name__}")
+    text = json.dumps(results, indent=1) + "\n"  # before the file is touched: a bad value raises
     RESULTS.mkdir(exist_ok=True)
-    path = RESULTS / f"{name}.json"
-    path.write_text(json.dumps(results, indent=1) + "\n")
+    path.write_text(text)
     return path
+
+
+def _results_path(name: str) -> Path:
+    if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_-]*", name):
+        raise ValueError(
+            f"name must be an experiment name (letters, digits, '-', '_'), got {name!r}"
+        )
+    return RESULTS / f"{name}.json"

@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..data import Demonstrations, Trajectory, rollout
+from .._validation import check_int
+from ..data import Demonstrations, Trajectory, as_demonstrations, rollout
 from ..policies import FunctionPolicy
 from ..seeding import Seed, generator
 
@@ -40,29 +41,43 @@ EXPERTS = {"CartPole-v1": cartpole_action, "Acrobot-v1": acrobot_action}
 
 
 def classic_control_expert(env_id: str) -> FunctionPolicy:
-    """The hand-designed expert of ``env_id`` as a policy."""
+    """The hand-designed expert of ``env_id`` as a policy (one of :data:`EXPERTS`' tasks;
+    another ``env_id`` is a :class:`ValueError`, a non-string a :class:`TypeError`)."""
+    if not isinstance(env_id, str):
+        raise TypeError(f"env_id must be a string, got {type(env_id).__name__}")
     if env_id not in EXPERTS:
-        raise ValueError(f"no hand-designed expert for {env_id!r}; known: {', '.join(EXPERTS)}")
+        raise ValueError(
+            f"env_id: no hand-designed expert for {env_id!r}; known: {', '.join(EXPERTS)}"
+        )
     return FunctionPolicy(EXPERTS[env_id])
 
 
 def expert_demonstrations(env_id: str, n_trajectories: int, seed: Seed = 0) -> Demonstrations:
-    """``n_trajectories`` full episodes of the expert, from seeded starts."""
+    """``n_trajectories`` full episodes of the expert, from seeded starts.
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``env_id`` has no expert (see :func:`classic_control_expert`) or
+        ``n_trajectories`` is not a positive integer.
+    """
     import gymnasium as gym
 
-    return rollout(
-        gym.make(env_id), classic_control_expert(env_id), n_episodes=n_trajectories, seed=seed
-    )
+    expert = classic_control_expert(env_id)
+    check_int(n_trajectories, "n_trajectories")
+    return rollout(gym.make(env_id), expert, n_episodes=n_trajectories, seed=seed)
 
 
 def subsample(demos: Demonstrations, every: int, seed: Seed = 0) -> Demonstrations:
     """Every ``every``-th (state, action) pair of each trajectory, from a random offset.
 
     Each subsampled trajectory keeps only its pairs (no next states, no rewards) and whether
-    the episode terminated (GAIL's absorbing state needs it).
+    the episode terminated (GAIL's absorbing state needs it). ``demos`` is anything
+    :func:`~ilcourse.data.as_demonstrations` accepts (an empty dataset is a
+    :class:`ValueError`); ``every`` must be a positive integer.
     """
-    if int(every) != every or every < 1:
-        raise ValueError(f"every must be a positive integer, got {every!r}")
+    demos = as_demonstrations(demos)
+    check_int(every, "every")
     rng = generator(seed)
     parts = []
     for traj in demos:

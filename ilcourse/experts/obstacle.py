@@ -13,6 +13,7 @@ from functools import partial
 
 import numpy as np
 
+from .._validation import as_finite_array, check_instance, check_int
 from ..envs.obstacle import ObstacleEnv, ObstacleSpec
 from ..policies import FunctionPolicy
 from ..seeding import Seed, generator, spawn
@@ -24,10 +25,13 @@ SPEC = ObstacleSpec()
 
 
 def obstacle_action(obs, side: int, spec: ObstacleSpec = SPEC) -> np.ndarray:
-    """The expert's unit velocity command at ``obs``, around on ``side`` (-1 left, +1 right)."""
+    """The expert's unit velocity command at ``obs`` (a finite position (x, y)), around on
+    ``side`` (-1 left, +1 right)."""
     if side not in SIDES:
         raise ValueError(f"side must be -1 (left) or +1 (right), got {side!r}")
-    p = np.asarray(obs, dtype=float)
+    p = as_finite_array(obs, "obs", ndim=1)
+    if p.shape != (2,):
+        raise ValueError(f"obs must be a position (x, y), got shape {p.shape}")
     cx, cy = spec.obstacle
     target = (
         np.array([cx + side * (spec.radius + 0.25), cy])
@@ -42,11 +46,13 @@ def obstacle_demonstrations(n_episodes: int, seed: Seed = 0, spec: ObstacleSpec 
     """``n_episodes`` expert episodes, each on a side drawn with probability 1/2.
 
     ``seed`` is split into the draw of the sides and one rollout seed per episode. Returns
-    (Demonstrations, sides).
+    (Demonstrations, sides). ``n_episodes`` must be a positive integer and ``spec`` an
+    :class:`~ilcourse.envs.obstacle.ObstacleSpec` (or None).
     """
     from ..data import Demonstrations, rollout
 
-    spec = spec or ObstacleSpec()
+    check_int(n_episodes, "n_episodes")
+    spec = check_instance(spec, ObstacleSpec, "spec", optional=True) or ObstacleSpec()
     side_seed, episodes_seed = spawn(seed, 2)
     sides = generator(side_seed).choice(SIDES, size=n_episodes)
     env = ObstacleEnv(spec)

@@ -7,7 +7,7 @@ interactive oracle :math:`\\pi^*` that DAgger and SMILe query.
 from __future__ import annotations
 
 from ..policies import TabularPolicy
-from ..tabular.mdp import TabularMDP
+from ..tabular.mdp import TabularMDP, check_mdp
 from ..tabular.planning import value_iteration
 
 
@@ -18,7 +18,7 @@ def optimal_expert(mdp: TabularMDP, tol: float = 1e-10) -> TabularPolicy:
     the same on every run. Infinite-horizon models only (a finite-horizon expert is
     time-indexed: use :func:`~ilcourse.tabular.planning.value_iteration` directly).
     """
-    if mdp.horizon is not None:
+    if check_mdp(mdp).horizon is not None:
         raise ValueError(
             "optimal_expert needs an infinite-horizon mdp (horizon=None); "
             "its policy would be time-indexed"

@@ -10,15 +10,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validation import check_instance
 from ..envs.track import STEER, TrackSpec
 from ..policies import Policy
 
 
 class TrackExpert(Policy):
-    """The lane-keeping expert of a :class:`~ilcourse.envs.track.TrackSpec` (deterministic)."""
+    """The lane-keeping expert of a :class:`~ilcourse.envs.track.TrackSpec` (deterministic;
+    another ``spec`` is a :class:`TypeError`)."""
 
     def __init__(self, spec: TrackSpec | None = None, continuous: bool = False) -> None:
-        self.track = spec or TrackSpec()
+        self.track = check_instance(spec, TrackSpec, "spec", optional=True) or TrackSpec()
         self.continuous = continuous
 
     def __call__(self, obs) -> int | np.ndarray:

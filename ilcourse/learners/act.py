@@ -23,9 +23,10 @@ import numpy as np
 import torch
 from torch import nn
 
-from ..nets import Standardizer, torch_threads
+from .._validation import check_finite_loss, check_int, check_real
+from ..nets import Standardizer, check_finite_parameters, torch_threads
 from ..seeding import Seed, as_int, generator, spawn
-from .action_chunks import ChunkPolicy, ChunkResult, chunk_dataset
+from .action_chunks import ChunkPolicy, ChunkResult, check_execution, chunk_dataset
 
 
 def kl_to_standard_normal(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
@@ -174,8 +175,27 @@ def fit_act(
         ``policy`` (a :class:`~ilcourse.learners.action_chunks.ChunkPolicy` decoding at
         z = 0), ``model`` (the :class:`ACTModel`) and ``history`` (``step``, ``loss``, ``l1``,
         ``kl`` per step).
+
+    Raises
+    ------
+    TypeError, ValueError
+        Before training: as :func:`~ilcourse.learners.action_chunks.chunk_dataset` for
+        ``demos`` (empty, NaN or infinite) and the horizons, and
+        :func:`~ilcourse.learners.action_chunks.check_execution` for ``ensemble_m`` and
+        ``execute``; if a count (``latent``, ``layers``,
+        ``steps``, ``batch_size``) is not a positive integer, ``kl_weight`` is negative or
+        ``lr`` not positive.
+    FloatingPointError
+        If the training loss (or a parameter) becomes NaN or infinite.
     """
     windows, chunks = chunk_dataset(demos, obs_horizon, pred_horizon)
+    check_execution(execute, ensemble_m)
+    check_int(latent, "latent")
+    check_int(layers, "layers")
+    check_int(steps, "steps")
+    check_int(batch_size, "batch_size")
+    check_real(kl_weight, "kl_weight", low=0.0)
+    check_real(lr, "lr", low=0.0, low_open=True)
     init_seed, draw_seed = spawn(seed, 2)
     torch.manual_seed(as_int(init_seed))
     gen = generator(draw_seed)
@@ -199,6 +219,8 @@ def fit_act(
         loss.backward()
         opt.step()
         sched.step()
-        history.append({"step": step, "loss": loss.item(), "l1": l1.item(), "kl": kl.item()})
+        value = check_finite_loss(loss.item(), "fit_act", step)
+        history.append({"step": step, "loss": value, "l1": l1.item(), "kl": kl.item()})
+    check_finite_parameters(model.parameters(), "fit_act", steps)
     policy = ChunkPolicy(model.predict, obs_horizon, execute=execute, ensemble_m=ensemble_m)
     return ChunkResult(policy, model, history)

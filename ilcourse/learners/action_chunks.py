@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from .._validation import as_finite_array, check_callable, check_int, check_nonempty, check_real
 from ..data import Demonstrations, Trajectory, as_demonstrations
 from ..policies import Policy
 from ..seeding import Seed, as_int
@@ -35,26 +36,52 @@ def chunk_dataset(
 
     ``demos`` is a :class:`~ilcourse.data.Demonstrations` dataset (or anything
     :func:`~ilcourse.data.as_demonstrations` converts).
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``obs_horizon`` or ``pred_horizon`` is not a positive integer, or ``demos`` is
+        empty or holds states or actions that are not finite vectors.
     """
-    if obs_horizon < 1 or pred_horizon < 1:
-        raise ValueError(
-            f"obs_horizon and pred_horizon must be positive, got {obs_horizon} and {pred_horizon}"
-        )
+    check_int(obs_horizon, "obs_horizon")
+    check_int(pred_horizon, "pred_horizon")
     windows, chunks = [], []
     for traj in as_demonstrations(demos):
-        obs = np.asarray(traj.states, dtype=np.float32)
-        actions = np.asarray(traj.actions, dtype=np.float32)
+        obs = as_finite_array(traj.states, "demos states", ndim=2).astype(np.float32)
+        actions = as_finite_array(traj.actions, "demos actions", ndim=2).astype(np.float32)
         n = len(actions)
         for t in range(n):
             windows.append(obs[np.clip(np.arange(t - obs_horizon + 1, t + 1), 0, None)])
             chunks.append(actions[np.minimum(np.arange(t, t + pred_horizon), n - 1)])
+    check_nonempty(windows, "demos", "(state, action) pair")
     return np.stack(windows), np.stack(chunks)
 
 
+def check_execution(execute, ensemble_m) -> None:
+    """Check how a chunk policy runs its chunks: exactly one of ``execute`` (a positive
+    integer; one longer than the chunk executes the whole chunk) and ``ensemble_m`` (a real
+    number >= 0).
+
+    The learners call it before training, :class:`ChunkPolicy` when it is built.
+    """
+    if (execute is None) == (ensemble_m is None):
+        raise ValueError(
+            "give execute (receding horizon) or ensemble_m (temporal ensembling), "
+            f"exactly one; got execute={execute!r}, ensemble_m={ensemble_m!r}"
+        )
+    if ensemble_m is not None:
+        check_real(ensemble_m, "ensemble_m", low=0.0)
+    else:
+        check_int(execute, "execute")
+
+
 def ensemble_weights(n: int, m: float = 0.1) -> np.ndarray:
-    """ACT's temporal-ensembling weights :math:`w_i = e^{-m i} / \\sum_j e^{-m j}`, oldest first."""
-    if n < 1:
-        raise ValueError(f"n must be a positive integer, got {n!r}")
+    """ACT's temporal-ensembling weights :math:`w_i = e^{-m i} / \\sum_j e^{-m j}`, oldest first.
+
+    ``n`` must be a positive integer and ``m`` a finite real number >= 0.
+    """
+    check_int(n, "n")
+    check_real(m, "m", low=0.0)
     w = np.exp(-m * np.arange(n))
     return w / w.sum()
 
@@ -92,6 +119,12 @@ class ChunkPolicy(Policy):
         Temporal ensembling instead: predict at every step and average the predictions for
         the current step with :func:`ensemble_weights`. Give exactly one of the two.
 
+    Raises
+    ------
+    TypeError, ValueError
+        If ``predict`` is not callable, ``obs_horizon`` or ``execute`` not a positive
+        integer, ``ensemble_m`` negative, or not exactly one of the two modes is given.
+
     The policy keeps the episode's window, the queue of the chunk being executed (or the
     pending predictions of ensembling) and, in :attr:`chunks`, every chunk it sampled in
     the episode; :meth:`reset` clears them.
@@ -104,15 +137,9 @@ class ChunkPolicy(Policy):
     chunks: list = field(init=False, default_factory=list, repr=False)
 
     def __post_init__(self) -> None:
-        if (self.execute is None) == (self.ensemble_m is None):
-            raise ValueError(
-                "give execute (receding horizon) or ensemble_m (temporal ensembling), "
-                f"exactly one; got execute={self.execute!r}, ensemble_m={self.ensemble_m!r}"
-            )
-        if self.execute is not None and (int(self.execute) != self.execute or self.execute < 1):
-            raise ValueError(f"execute must be a positive integer, got {self.execute!r}")
-        if int(self.obs_horizon) != self.obs_horizon or self.obs_horizon < 1:
-            raise ValueError(f"obs_horizon must be a positive integer, got {self.obs_horizon!r}")
+        check_callable(self.predict, "predict")
+        check_execution(self.execute, self.ensemble_m)
+        check_int(self.obs_horizon, "obs_horizon")
         self.reset()
 
     def reset(self) -> None:
@@ -202,13 +229,24 @@ def fit_chunk_regressor(
     expert goes left or right with probability 1/2 from the same window, the mean of the two
     modes. With ``pred_horizon=1`` this is MSE behavioral cloning on single actions (chapter
     1's :func:`~ilcourse.learners.neural_bc.fit_neural_bc`, which trains it). ``execute`` or
-    ``ensemble_m`` sets how the :class:`ChunkPolicy` runs the chunks; the history is
-    ``fit_neural_bc``'s, one record per epoch.
+    ``ensemble_m`` sets how the :class:`ChunkPolicy` runs the chunks (an ``execute`` longer
+    than the chunk executes the whole chunk); the history is ``fit_neural_bc``'s, one record
+    per epoch.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`chunk_dataset` for ``demos`` and the horizons, :func:`check_execution` for
+        ``execute`` and ``ensemble_m``, and :func:`~ilcourse.learners.neural_bc.fit_neural_bc`
+        for ``hidden`` and ``epochs``, all before training.
+    FloatingPointError
+        If the training diverges (raised by ``fit_neural_bc``, which trains the network).
     """
     from ..nets import torch_threads
     from .neural_bc import fit_neural_bc
 
     windows, chunks = chunk_dataset(demos, obs_horizon, pred_horizon)
+    check_execution(execute, ensemble_m)
     flat = Trajectory(windows.reshape(len(windows), -1), chunks.reshape(len(chunks), -1), None)
     with torch_threads(1):  # one thread is fastest for a network this small
         fit = fit_neural_bc(

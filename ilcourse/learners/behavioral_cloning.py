@@ -17,9 +17,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validation import check_index_array
+from .._validation import (
+    check_callable,
+    check_index_array,
+    check_int,
+    check_real,
+    check_same_length,
+)
 from ..data import Demonstrations, Trajectory, as_demonstrations, rollout
-from ..policies import DiscretizedPolicy, TabularPolicy
+from ..policies import DiscretizedPolicy, TabularPolicy, as_policy_matrix
 from .result import Result
 
 
@@ -53,16 +59,36 @@ def clone_tabular(
     -------
     Result
         ``.policy`` the clone, ``.history`` one record with the number of pairs.
+
+    Raises
+    ------
+    ValueError
+        If ``n_states`` or ``n_actions`` is below 1, a state or an action is out of range,
+        ``smoothing`` is negative or not finite, or the discretizer returns one cell per
+        observation of another length.
+    TypeError
+        If a size is not an integer, ``smoothing`` not a number or ``discretizer`` not callable.
     """
-    data = as_demonstrations(demos) if len(demos) else Demonstrations([])  # no data: uniform
+    _check_settings(n_states, n_actions, smoothing, discretizer)
+    empty = hasattr(demos, "__len__") and len(demos) == 0
+    data = Demonstrations([]) if empty else as_demonstrations(demos)  # no data: uniform
     states = data.states
     if discretizer is not None:
         states = np.atleast_1d(discretizer(np.asarray(states)))
+        check_same_length("discretizer(demos states)", states, "demos actions", data.actions)
     table = TabularPolicy(
         _counts_policy(states, data.actions, n_states, n_actions, smoothing), greedy=greedy
     )
     policy = DiscretizedPolicy(table, discretizer) if discretizer is not None else table
     return Result(policy, [{"n_pairs": data.n_pairs}])
+
+
+def _check_settings(n_states, n_actions, smoothing, discretizer) -> None:
+    check_int(n_states, "n_states")
+    check_int(n_actions, "n_actions")
+    check_real(smoothing, "smoothing", low=0.0)
+    if discretizer is not None:
+        check_callable(discretizer, "discretizer")
 
 
 def behavioral_clone_tabular(
@@ -91,8 +117,9 @@ def behavioral_clone_tabular(
 
     Raises
     ------
-    ValueError
-        If a state or an action is out of range, or ``smoothing`` is negative.
+    ValueError, TypeError
+        As :func:`clone_tabular`: a state or an action out of range, ``smoothing`` negative
+        or not finite, a size that is not a positive integer.
     """
     return clone_tabular(demos, n_states, n_actions, smoothing=smoothing).policy.table
 
@@ -100,8 +127,6 @@ def behavioral_clone_tabular(
 def _counts_policy(states, actions, n_states: int, n_actions: int, smoothing: float) -> np.ndarray:
     """:math:`(N(s, a) + \\alpha) / (\\sum_{a'} N(s, a') + \\alpha |\\mathcal A|)`; a state without
     data gets the uniform row."""
-    if not np.isfinite(smoothing) or smoothing < 0:
-        raise ValueError(f"smoothing must be a finite non-negative number, got {smoothing}")
     states = check_index_array(states, "demos states", n_states)
     actions = check_index_array(actions, "demos actions", n_actions)
     flat = np.bincount(states * n_actions + actions, minlength=n_states * n_actions)
@@ -134,7 +159,15 @@ def rollout_bc_policy(
     -------
     Trajectory
         States, actions and rewards of the episode; ``for s, a, r in trajectory`` walks its steps.
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``max_steps`` is not a positive integer, or a table is not a policy (rows of
+        probabilities) of the shape of the environment's ``Discrete`` spaces.
     """
     if isinstance(policy, np.ndarray) and policy.ndim == 2:
-        policy = TabularPolicy(policy, greedy=greedy)
+        n_states = getattr(env.observation_space, "n", policy.shape[0])
+        n_actions = getattr(env.action_space, "n", policy.shape[1])
+        policy = TabularPolicy(as_policy_matrix(policy, n_states, n_actions), greedy=greedy)
     return rollout(env, policy, n_episodes=1, max_steps=max_steps, seed=seed)[0]

@@ -32,6 +32,13 @@ from typing import Any
 
 import numpy as np
 
+from .._validation import (
+    as_finite_array,
+    check_callable,
+    check_int,
+    check_nonempty,
+    check_probability,
+)
 from ..data import Demonstrations, Trajectory, as_demonstrations, finished, rollout_steps
 from ..policies import MixturePolicy, Policy, as_policy
 from ..seeding import Seed, generator, spawn
@@ -54,9 +61,18 @@ class DaggerResult:
 
 
 def expert_labels(expert, states, rng: np.random.Generator | None = None) -> Demonstrations:
-    """The pairs :math:`\\{(s, \\pi^*(s))\\}`: every state labelled by the expert, as a dataset."""
+    """The pairs :math:`\\{(s, \\pi^*(s))\\}`: every state labelled by the expert, as a dataset.
+
+    Raises
+    ------
+    ValueError
+        If ``states`` is empty or holds NaN or infinite values.
+    TypeError
+        If ``expert`` is not a policy, an array or a callable.
+    """
+    check_nonempty(as_finite_array(states, "states", ndim=(1, 2)), "states", "state")
     states = np.asarray(states)
-    labels = np.asarray(as_policy(expert).act_batch(states, rng))
+    labels = np.asarray(as_policy(expert, name="expert").act_batch(states, rng))
     return Demonstrations([Trajectory(states, labels, None)])
 
 
@@ -80,11 +96,28 @@ def aggregate(
     -------
     Demonstrations
         :math:`\\mathcal D_N = \\mathcal D_{N-1} \\cup \\{(s, \\pi^*(s))\\}`.
+
+    Raises
+    ------
+    ValueError
+        If ``visited_states`` holds NaN or infinite values, or its states have another
+        shape than the dataset's.
     """
     dataset = as_demonstrations(dataset, "dataset")
-    if len(visited_states) == 0:
+    if len(_checked_visits(visited_states, dataset)) == 0:
         return dataset
     return dataset + expert_labels(expert, visited_states, rng)
+
+
+def _checked_visits(visited_states, dataset: Demonstrations) -> np.ndarray:
+    """The visited states as an array, checked finite and shaped like the dataset's states."""
+    visited = as_finite_array(visited_states, "visited_states", ndim=(1, 2))
+    if len(visited) and dataset.n_pairs and visited.shape[1:] != dataset.states.shape[1:]:
+        raise ValueError(
+            f"visited_states: each state must have the shape of the dataset's states, "
+            f"{dataset.states.shape[1:]}, got {visited.shape[1:]}"
+        )
+    return visited
 
 
 def dagger(
@@ -127,15 +160,28 @@ def dagger(
     Returns
     -------
     DaggerResult
+
+    Raises
+    ------
+    ValueError
+        If ``n_iters`` or ``n_rollout_steps`` is below 1, ``expert_prob`` (or its value in a
+        round) lies outside [0, 1], or ``initial_demos`` is empty.
+    TypeError
+        If a count is not an integer, ``learner`` not callable, or ``expert_policy`` not a
+        policy, an array or a callable.
     """
-    if int(n_iters) != n_iters or n_iters < 1:
-        raise ValueError(f"n_iters must be a positive integer, got {n_iters!r}")
-    learner = learner if learner is not None else _default_learner(env)
-    expert = as_policy(expert_policy, n_actions=getattr(env.action_space, "n", None))
+    check_int(n_iters, "n_iters")
+    check_int(n_rollout_steps, "n_rollout_steps")
+    if not callable(expert_prob):
+        check_probability(expert_prob, "expert_prob")
+    learner = _default_learner(env) if learner is None else check_callable(learner, "learner")
+    n_actions = getattr(env.action_space, "n", None)
+    expert = as_policy(expert_policy, n_actions=n_actions, name="expert_policy")
     first, *later = spawn(seed, n_iters)
     if initial_demos is None:
         initial_demos = rollout_steps(env, expert, n_rollout_steps, seed=first)
     dataset = as_demonstrations(initial_demos, "initial_demos")
+    check_nonempty(dataset.states, "initial_demos", "(state, action) pair")
     policy = learner(dataset).policy
     history = [_record(0, 1.0, dataset, dataset.n_pairs, dataset, dataset.states, policy)]
     for n, child in enumerate(later, start=1):
@@ -169,10 +215,9 @@ def mean_return(collected: Demonstrations) -> float:
 
 
 def _expert_prob(expert_prob, n: int) -> float:
-    p = float(expert_prob(n) if callable(expert_prob) else expert_prob)
-    if not 0 <= p <= 1:
-        raise ValueError(f"expert_prob must lie in [0, 1], got {p} in round {n}")
-    return p
+    if callable(expert_prob):
+        return check_probability(expert_prob(n), f"expert_prob in round {n}")
+    return check_probability(expert_prob, "expert_prob")
 
 
 def _default_learner(env) -> Callable[[Demonstrations], Any]:

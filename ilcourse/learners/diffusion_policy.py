@@ -32,7 +32,8 @@ import numpy as np
 import torch
 from torch import nn
 
-from ..nets import Standardizer, torch_threads
+from .._validation import as_finite_array, check_finite_loss, check_int, check_real
+from ..nets import Standardizer, check_finite_parameters, torch_threads
 from ..policies import needs_rng
 from ..seeding import Seed, as_int, generator, spawn
 from .action_chunks import ChunkPolicy, ChunkResult, chunk_dataset
@@ -46,8 +47,7 @@ def cosine_schedule(
     ``alpha_bar[k - 1]`` is :math:`\\bar\\alpha_k`: close to 1 at k = 1 (almost no noise) and
     close to 0 at k = K (almost pure noise).
     """
-    if K < 1:
-        raise ValueError(f"K must be a positive integer, got {K!r}")
+    check_int(K, "K")
     f = np.cos((np.arange(K + 1) / K + s) / (1 + s) * np.pi / 2) ** 2
     betas = np.minimum(1 - f[1:] / f[:-1], max_beta)
     return betas, np.cumprod(1 - betas)
@@ -250,6 +250,7 @@ class DiffusionModel:
             raise ValueError(
                 f"obs_windows must be (B, T_o, D_obs), got shape {tuple(windows.shape)}"
             )
+        as_finite_array(windows.numpy(), "obs_windows")
         cond = self.standardizer(windows)
         shape = (len(cond), self.net.pred_horizon, self.net.action_dim)
         x = torch.as_tensor(rng.standard_normal(shape), dtype=torch.float32)
@@ -271,7 +272,7 @@ class DiffusionModel:
 
 def _strided_levels(K: int, n_steps: int) -> list[int]:
     """``n_steps`` levels from K down to 1, evenly spaced (DDIM's sub-sequence)."""
-    if not 1 <= n_steps <= K:
+    if not 1 <= check_int(n_steps, "n_steps", minimum=None) <= K:
         raise ValueError(f"n_steps must be between 1 and K = {K}, got {n_steps!r}")
     return sorted({int(round(v)) for v in np.linspace(K, 1, n_steps)}, reverse=True)
 
@@ -316,10 +317,27 @@ def fit_diffusion_policy(
     ChunkResult
         ``policy`` (a :class:`~ilcourse.learners.action_chunks.ChunkPolicy` sampling by DDPM),
         ``model`` (the :class:`DiffusionModel`) and ``history`` (``step``, ``loss`` per step).
+
+    Raises
+    ------
+    TypeError, ValueError
+        Before training: as :func:`~ilcourse.learners.action_chunks.chunk_dataset` for
+        ``demos`` (empty, NaN or infinite) and the horizons; if the actions are not in
+        [-1, 1], a count (``execute``, ``K``, ``hidden``, ``steps``, ``batch_size``) is not
+        a positive integer, ``lr`` is not positive or
+        ``ema_decay`` is outside [0, 1).
+    FloatingPointError
+        If the training loss (or a parameter) becomes NaN or infinite.
     """
     windows, chunks = chunk_dataset(demos, obs_horizon, pred_horizon)
     if np.abs(chunks).max() > 1 + 1e-6:
         raise ValueError("demos must hold actions scaled to [-1, 1]")
+    check_int(execute, "execute")
+    check_int(hidden, "hidden")
+    check_int(steps, "steps")
+    check_int(batch_size, "batch_size")
+    check_real(lr, "lr", low=0.0, low_open=True)
+    check_real(ema_decay, "ema_decay", low=0.0, high=1.0, high_open=True)
     init_seed, draw_seed = spawn(seed, 2)
     torch.manual_seed(as_int(init_seed))
     gen = generator(draw_seed)
@@ -341,7 +359,9 @@ def fit_diffusion_policy(
         with torch.no_grad():
             for p_ema, p in zip(ema.parameters(), net.parameters(), strict=True):
                 p_ema.lerp_(p, 1 - ema_decay)
-        history.append({"step": step, "loss": loss.item()})
+        value = check_finite_loss(loss.item(), "fit_diffusion_policy", step)
+        history.append({"step": step, "loss": value})
+    check_finite_parameters(ema.parameters(), "fit_diffusion_policy", steps)
     model = DiffusionModel(ema, betas, alpha_bar, standardizer)
     policy = ChunkPolicy(model.sample, obs_horizon, execute=execute)
     return ChunkResult(policy, model, history)

@@ -53,6 +53,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from .._validation import as_finite_array, check_choice, check_finite_loss, check_int, check_real
 from ..nets import Standardizer, mlp
 
 REWARD_FORMS = ("gail", "log_d", "logit")
@@ -60,16 +61,16 @@ REWARD_FORMS = ("gail", "log_d", "logit")
 
 def implicit_reward(logits, form: str = "logit") -> np.ndarray:
     """The reward :math:`\\tilde r` of each pair from the discriminator's logits, for one of
-    :data:`REWARD_FORMS`."""
-    f = torch.as_tensor(np.asarray(logits, dtype=np.float64))
+    :data:`REWARD_FORMS` (another ``form``, or a NaN or infinite logit, is a
+    :class:`ValueError`)."""
+    check_choice(form, "form", REWARD_FORMS)
+    f = torch.as_tensor(as_finite_array(logits, "logits"))
     if form == "gail":
         r = F.softplus(f)  # -log(1 - sigmoid(f))
     elif form == "log_d":
         r = -F.softplus(-f)  # log sigmoid(f)
-    elif form == "logit":
-        r = f
     else:
-        raise ValueError(f"form must be one of {REWARD_FORMS}, got {form!r}")
+        r = f
     return r.numpy()
 
 
@@ -95,6 +96,14 @@ class Discriminator(nn.Module):
         Weight :math:`\\lambda` of the zero-centred gradient penalty on expert inputs (0: off).
     ent_coef : float
         Weight of the entropy bonus on :math:`D`'s Bernoulli output (0: off).
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``obs_dim`` or ``n_actions`` is not a positive integer, ``hidden`` not a tuple of
+        them, ``lr`` not positive, or ``grad_penalty`` or ``ent_coef`` negative;
+        :meth:`update` raises a :class:`FloatingPointError` if its loss becomes NaN or
+        infinite.
     """
 
     def __init__(
@@ -107,7 +116,12 @@ class Discriminator(nn.Module):
         ent_coef: float = 0.0,
     ) -> None:
         super().__init__()
-        self.n_actions = n_actions
+        check_int(obs_dim, "obs_dim")
+        self.n_actions = check_int(n_actions, "n_actions")
+        check_real(lr, "lr", low=0.0, low_open=True)
+        check_real(grad_penalty, "grad_penalty", low=0.0)
+        check_real(ent_coef, "ent_coef", low=0.0)
+        self.n_steps = 0  # minibatch steps taken by update(), to name one that diverges
         self.standardizer = Standardizer.identity(obs_dim)  # set by observe()
         self._moments = np.zeros((3, obs_dim))  # count, sum and sum of squares of states seen
         self.net = mlp(obs_dim + n_actions + 1, 1, hidden)  # the last input: absorbing flag
@@ -207,7 +221,8 @@ class Discriminator(nn.Module):
             self.optimizer.zero_grad()
             loss.backward()
             self.optimizer.step()
-            losses.append(loss.item())
+            losses.append(check_finite_loss(loss.item(), "the GAIL discriminator", self.n_steps))
+            self.n_steps += 1
         with torch.no_grad():
             f_e, f_l = self.net(x_e).squeeze(-1), self.net(x_l).squeeze(-1)
             acc_e = float(((f_e > 0).float() + 0.5 * (f_e == 0).float()).mean())

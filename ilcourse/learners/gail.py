@@ -26,9 +26,18 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .._validation import (
+    as_finite_array,
+    check_choice,
+    check_index_array,
+    check_int,
+    check_nonempty,
+    check_optional_int,
+    check_real,
+)
 from ..data import as_demonstrations, state_distance
-from ..nets import NeuralPolicy, torch_threads
-from ..rl.ppo import ActorCritic, PPOConfig, Rollout, start_run, train
+from ..nets import NeuralPolicy, check_finite_parameters, torch_threads
+from ..rl.ppo import ActorCritic, PPOConfig, Rollout, check_loop_settings, start_run, train
 from ..seeding import Seed, as_int, generator, spawn
 from .discriminator import REWARD_FORMS, Discriminator
 from .neural_bc import fit_neural_bc
@@ -181,22 +190,46 @@ def gail(
         Called after every round as ``callback(policy, row)`` with the current greedy policy
         and the round's history row; returning True stops the run (the benchmark uses it
         to stop at the expert's level).
+
+    Raises
+    ------
+    TypeError, ValueError
+        Before any training: if ``demos`` holds NaN or infinite values, states that are not
+        vectors of the environment's observation width, or actions that are not the
+        environment's; if ``reward_form`` is unknown; if ``total_steps``, ``d_updates`` or
+        ``d_batch`` is not a positive integer, ``bc_epochs`` or ``expert_terminations``
+        negative, ``d_lr`` not positive or ``grad_penalty`` or ``d_ent_coef`` negative; and
+        as :func:`~ilcourse.rl.ppo.start_run` for ``env_id``, ``config`` and
+        ``max_episode_steps``.
+    FloatingPointError
+        If the policy's or the discriminator's loss (or a parameter) becomes NaN or infinite.
     """
     data = as_demonstrations(demos)
     expert_obs = np.asarray(data.states, dtype=np.float32)
+    as_finite_array(data.actions, "demos actions")
     expert_actions = np.asarray(data.actions, dtype=np.int64)
     if expert_obs.ndim != 2 or expert_actions.ndim != 1:
         raise ValueError(
             "demos must hold vector states and integer actions, got states of shape "
             f"{expert_obs.shape} and actions of shape {expert_actions.shape}"
         )
-    if reward_form not in REWARD_FORMS:
-        raise ValueError(f"reward_form must be one of {REWARD_FORMS}, got {reward_form!r}")
+    check_nonempty(expert_actions, "demos", "(state, action) pair")
+    as_finite_array(expert_obs, "demos states")
+    check_choice(reward_form, "reward_form", REWARD_FORMS)
+    check_loop_settings(total_steps, callback)
+    check_optional_int(expert_terminations, "expert_terminations", minimum=0)
+    check_int(d_updates, "d_updates")
+    check_int(d_batch, "d_batch")
+    check_int(bc_epochs, "bc_epochs", minimum=0)
+    check_real(d_lr, "d_lr", low=0.0, low_open=True)
+    check_real(grad_penalty, "grad_penalty", low=0.0)
+    check_real(d_ent_coef, "d_ent_coef", low=0.0)
     if expert_terminations is None:
         expert_terminations = sum(t.terminated for t in data)
     config = config or PPOConfig()
     ppo_seed, disc_seed, bc_seed = spawn(seed, 3)
     run = start_run(env_id, config, ppo_seed, max_episode_steps)
+    _check_expert_fits(data.actions, expert_obs, run)
     n_actions = int(run.envs.single_action_space.n)
     if bc_epochs:
         net = fit_neural_bc(
@@ -235,5 +268,17 @@ def gail(
             unit = np.maximum(np.concatenate([expert_obs, obs]).std(axis=0), 1e-6)
         return batch, rewards, {**stats, "state_distance": state_distance(obs, expert_obs, unit)}
 
-    history = train(run, config, total_steps, reward, callback)
+    history = train(run, config, total_steps, reward, callback, learner="gail")
+    check_finite_parameters(disc.parameters(), "the GAIL discriminator", history[-1]["steps"])
     return GailResult(run.model.policy(), history, run.model, disc)
+
+
+def _check_expert_fits(actions, expert_obs: np.ndarray, run) -> None:
+    """Check that the expert's states and actions are the environment's (width, action range)."""
+    width = run.envs.single_observation_space.shape[0]
+    if expert_obs.shape[1] != width:
+        raise ValueError(
+            f"demos states have {expert_obs.shape[1]} features, the environment's "
+            f"observations {width}"
+        )
+    check_index_array(actions, "demos actions", int(run.envs.single_action_space.n))

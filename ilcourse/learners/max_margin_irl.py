@@ -39,6 +39,7 @@ from typing import Any
 
 import numpy as np
 
+from .._validation import as_finite_array, check_callable, check_choice, check_int, check_real
 from ..data import as_demonstrations, empirical_feature_expectations
 from ..policies import MixturePolicy, TabularPolicy
 
@@ -111,13 +112,20 @@ def max_margin(
     -------
     MaxMarginResult
         With ``reward`` :math:`= \\beta\\phi` and competitors found by :func:`tabular_solver`.
+
+    Raises
+    ------
+    ValueError, TypeError
+        As :func:`tabular_solver` (``mdp``, ``features``) and :func:`max_margin_irl` (the
+        settings and ``mu_E``).
     """
+    solver = tabular_solver(mdp, features)
     F = np.asarray(features, dtype=float)
     if mu_E is None:
         mu_E = empirical_feature_expectations(as_demonstrations(demos), F, mdp.gamma)
     return max_margin_irl(
         mu_E,
-        tabular_solver(mdp, F),
+        solver,
         F.shape[-1],
         C,
         n_iters,
@@ -152,13 +160,14 @@ def max_margin_irl(
         (:func:`tabular_solver` builds one for a tabular MDP).
     n_features : int
     C : float
-        Slack penalty of the soft form.
+        Slack penalty of the soft form, > 0.
     n_iters : int
         Maximum number of competitors to generate after the opening one (the optimal policy
-        of the uniform weights); every competitor is followed by a margin step.
+        of the uniform weights), at least 1; every competitor is followed by a margin step.
     form : {"book", "soft"}
     eps : float
-        Stopping threshold on the margin.
+        Stopping threshold on the margin. A negative one never stops the book form early
+        (its margin is at least 0): it then generates all ``n_iters`` competitors.
     nonneg : bool
         Constrain :math:`\\phi \\ge 0` in the book form (the book's choice). Without it (Abbeel
         & Ng) the margin equals the distance from :math:`\\mu_E` to the competitors' convex hull;
@@ -170,22 +179,26 @@ def max_margin_irl(
     Returns
     -------
     MaxMarginResult
+
+    Raises
+    ------
+    ValueError
+        If ``form`` is unknown, ``mu_E`` (or ``features``) is not finite or does not have
+        ``n_features`` entries, ``n_features`` or ``n_iters`` is below 1, ``C`` is not
+        positive, ``eps`` not finite, or the solver returns a ``mu`` of another shape or
+        not finite.
+    TypeError
+        If a count is not an integer, ``C`` or ``eps`` not a number, ``solver`` not callable.
     """
     import cvxpy as cp
 
-    if form not in FORMS:
-        raise ValueError(f"form must be one of {FORMS}, got {form!r}")
-    mu_E = np.asarray(mu_E, dtype=float)
-    if mu_E.shape != (n_features,):
-        raise ValueError(f"mu_E must have shape ({n_features},), got {mu_E.shape}")
-    if n_iters < 0:
-        raise ValueError(f"n_iters must be non-negative, got {n_iters}")
+    mu_E, features = _check_inputs(mu_E, solver, n_features, C, n_iters, form, eps, features)
     phi = np.ones(n_features) / np.sqrt(n_features)  # the opening competitor's weights
     policies, history = [], []
     for i in range(n_iters + 1):
         policy, mu = solver(phi)
         policies.append(policy)
-        history.append({"iteration": i, "mu": np.asarray(mu, dtype=float)})
+        history.append({"iteration": i, "mu": _solver_mu(mu, n_features, i)})
         mus = np.array([h["mu"] for h in history])
         phi, margin = _margin_step(cp, mu_E, mus, form, C, nonneg)
         if form == "soft":  # the geometric margin of the learned direction over the competitors
@@ -194,10 +207,40 @@ def max_margin_irl(
         if margin <= eps:
             break
     lam, mu_mix = mixture_weights(mu_E, mus, nonneg=nonneg and form == "book")
-    reward = phi if features is None else np.asarray(features, dtype=float) @ phi
+    reward = phi if features is None else features @ phi
     return MaxMarginResult(
         MixturePolicy(policies, lam, per="episode"), reward, phi, mu_E, mu_mix, history
     )
+
+
+def _check_inputs(mu_E, solver, n_features, C, n_iters, form, eps, features):
+    """:func:`max_margin_irl`'s arguments checked; ``mu_E`` and ``features`` as float arrays."""
+    check_choice(form, "form", FORMS)
+    check_callable(solver, "solver")
+    check_int(n_features, "n_features")
+    mu_E = as_finite_array(mu_E, "mu_E")
+    if mu_E.shape != (n_features,):
+        raise ValueError(f"mu_E must have shape ({n_features},) (n_features), got {mu_E.shape}")
+    check_real(C, "C", low=0.0, low_open=True)
+    check_int(n_iters, "n_iters")
+    check_real(eps, "eps")
+    if features is not None:
+        features = as_finite_array(features, "features")
+        if features.shape[-1:] != (n_features,):
+            raise ValueError(
+                f"features must have n_features = {n_features} columns, got shape {features.shape}"
+            )
+    return mu_E, features
+
+
+def _solver_mu(mu, n_features: int, i: int) -> np.ndarray:
+    """The competitor's feature expectations the solver returned at iteration ``i``, checked."""
+    mu = as_finite_array(mu, f"the solver's mu at iteration {i}")
+    if mu.shape != (n_features,):
+        raise ValueError(
+            f"the solver's mu at iteration {i} must have shape ({n_features},), got {mu.shape}"
+        )
+    return mu
 
 
 def _margin_step(
@@ -228,9 +271,15 @@ def mixture_weights(
     the features on which the mixture falls short of the expert (the margin of the book form
     with :math:`\\phi \\ge 0`). When several weights reach that minimum, any of them carries the
     guarantee.
+
+    Raises
+    ------
+    ValueError
+        If ``mu_E`` is not a finite vector (k,), or ``mus`` not a finite non-empty (n, k) array.
     """
     import cvxpy as cp
 
+    mu_E, mus = _check_mus(mu_E, mus)
     lam = cp.Variable(len(mus), nonneg=True)
     gap = mu_E - mus.T @ lam
     # The norm (a second-order cone) has the same minimiser as its square and is better
@@ -247,9 +296,22 @@ def positive_part_distance(mu_E: np.ndarray, mus: np.ndarray) -> float:
     """:math:`\\min_\\lambda \\|(\\mu_E - \\sum_i \\lambda_i \\mu_i)_+\\|_2`.
 
     The distance from :math:`\\mu_E` to the points that some mixture dominates feature by feature.
+    ``mu_E`` (k,) and ``mus`` (n, k) are checked as in :func:`mixture_weights`.
     """
     mix = mixture_weights(mu_E, mus, nonneg=True)[1]
     return float(np.linalg.norm(np.clip(mu_E - mix, 0, None)))
+
+
+def _check_mus(mu_E, mus) -> tuple[np.ndarray, np.ndarray]:
+    """``mu_E`` (k,) and the competitors' ``mus`` (n, k), as finite float arrays."""
+    mu_E = as_finite_array(mu_E, "mu_E", ndim=1)
+    mus = as_finite_array(mus, "mus", ndim=2)
+    if mus.shape[0] == 0 or mus.shape[1] != len(mu_E):
+        raise ValueError(
+            f"mus must have shape (n, {len(mu_E)}) with n >= 1 (one row per competitor, "
+            f"as many columns as mu_E), got {mus.shape}"
+        )
+    return mu_E, mus
 
 
 def tabular_solver(mdp, features: np.ndarray) -> Callable:
@@ -257,10 +319,24 @@ def tabular_solver(mdp, features: np.ndarray) -> Callable:
 
     ``features`` are state features (S, k) or state-action features (S, A, k); the planner is
     policy iteration and the policy a deterministic :class:`~ilcourse.policies.TabularPolicy`.
+
+    Raises
+    ------
+    TypeError
+        If ``mdp`` is not a :class:`~ilcourse.tabular.TabularMDP`.
+    ValueError
+        If ``features`` is not finite or its shape does not match the MDP's states (and actions).
     """
     from ..tabular import feature_expectations, policy_iteration
+    from ..tabular.mdp import check_mdp
 
-    F = np.asarray(features, dtype=float)
+    check_mdp(mdp)
+    F = as_finite_array(features, "features", ndim=(2, 3))
+    S, A = mdp.n_states, mdp.n_actions
+    if F.shape[0] != S or (F.ndim == 3 and F.shape[1] != A) or F.shape[-1] == 0:
+        raise ValueError(
+            f"features must have shape ({S}, k) or ({S}, {A}, k) with k >= 1, got {F.shape}"
+        )
 
     def solve(phi):
         model = mdp.with_reward(F @ np.asarray(phi, dtype=float))

@@ -24,7 +24,13 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_finite_array
+from .._validation import (
+    as_finite_array,
+    check_index_array,
+    check_int,
+    check_nonempty,
+    check_real,
+)
 from ..data import as_demonstrations, empirical_feature_expectations
 from ..policies import TabularPolicy, TimeIndexedPolicy
 from ..tabular import TabularMDP, feature_expectations, soft_value_iteration
@@ -63,15 +69,31 @@ def feature_tensor(features, n_states: int, n_actions: int) -> np.ndarray:
 
     ``features`` is a callable ``features(s, a)``, state features (S, k) (repeated over the
     actions) or state-action features (S, A, k).
+
+    Raises
+    ------
+    ValueError
+        If the features are not finite, have no column, or have another shape (a callable:
+        return vectors of different lengths); ``n_states`` or ``n_actions`` is below 1.
+    TypeError
+        If ``n_states`` or ``n_actions`` is not an integer.
     """
+    check_int(n_states, "n_states")
+    check_int(n_actions, "n_actions")
     if callable(features):
-        return np.array(
-            [
-                [np.asarray(features(s, a), dtype=float) for a in range(n_actions)]
-                for s in range(n_states)
-            ]
-        )
-    F = np.asarray(features, dtype=float)
+        rows = [
+            [np.asarray(features(s, a), dtype=float) for a in range(n_actions)]
+            for s in range(n_states)
+        ]
+        shapes = sorted({row.shape for per_state in rows for row in per_state})
+        if len(shapes) != 1 or len(shapes[0]) != 1 or shapes[0] == (0,):
+            raise ValueError(
+                f"features(s, a) must return vectors of one length k >= 1, got shapes {shapes[:3]}"
+            )
+        return as_finite_array(np.array(rows), "features(s, a)")
+    F = as_finite_array(features, "features")
+    if F.shape[-1:] == (0,):
+        raise ValueError(f"features must have at least one column, got shape {F.shape}")
     if F.ndim == 2 and F.shape[0] == n_states:
         return np.repeat(F[:, None, :], n_actions, axis=1)
     if F.ndim == 3 and F.shape[:2] == (n_states, n_actions):
@@ -109,15 +131,17 @@ def maxent_irl(
     features : callable (s, a) -> features, or ndarray (S, k) / (S, A, k)
         The features :math:`\\beta`.
     gamma, lr : float
-        Discount and step size.
+        Discount in (0, 1] (1 needs a ``horizon``) and step size, at least 0.
     n_iters : int
-        Maximum number of gradient steps. Every step is preceded by a soft pass at the
-        current weights, and one more pass evaluates the final weights, so ``reward``,
-        ``policy`` and the last residual belong to the returned ``phi``.
+        Maximum number of gradient steps, at least 0. Every step is preceded by a soft pass
+        at the current weights, and one more pass evaluates the final weights, so ``reward``,
+        ``policy`` and the last residual belong to the returned ``phi`` (``n_iters = 0``:
+        the starting weights, evaluated).
     horizon : int, optional
         Finite horizon (the demonstrations' length): a time-indexed soft policy.
     tol : float
-        Stop when :math:`\\|\\mu_E - \\mathbb E_\\pi[\\mu]\\|_\\infty <` ``tol``.
+        Stop when :math:`\\|\\mu_E - \\mathbb E_\\pi[\\mu]\\|_\\infty <` ``tol`` (at least 0;
+        0 never stops early).
     mu_E : ndarray, optional
         The expert's feature expectations, if known exactly.
     p0 : ndarray, optional
@@ -130,9 +154,20 @@ def maxent_irl(
     Returns
     -------
     MaxEntResult
+
+    Raises
+    ------
+    ValueError
+        If ``gamma`` lies outside (0, 1], ``lr`` or ``tol`` is negative or not finite,
+        ``n_iters`` is negative, ``mu_E`` or ``phi0`` is not finite or has not one entry per
+        feature, or the features or dynamics are malformed (:func:`feature_tensor`,
+        :class:`~ilcourse.tabular.TabularMDP`).
+    TypeError
+        If a number or a count has the wrong type.
     """
-    if n_iters < 0:
-        raise ValueError(f"n_iters must be non-negative, got {n_iters}")
+    check_real(lr, "lr", low=0.0)
+    check_int(n_iters, "n_iters", minimum=0)
+    check_real(tol, "tol", low=0.0)
     T, model = _dynamics(T, gamma, p0, horizon)
     F = feature_tensor(features, model.n_states, model.n_actions)
     if mu_E is None:
@@ -169,11 +204,31 @@ def maxent_log_likelihood(
 
     Its gradient with respect to ``phi`` is the residual of :func:`maxent_irl` (for
     ``gamma = 1`` and a finite horizon; the tests check it by finite differences).
+
+    Raises
+    ------
+    ValueError, TypeError
+        As :func:`maxent_irl`; and if ``phi`` is not a finite vector with one entry per
+        feature, or a demonstration has a state or an action out of range or is longer
+        than ``horizon``.
     """
     T, model = _dynamics(T, gamma, p0, horizon)
     F = feature_tensor(features, model.n_states, model.n_actions)
+    phi = as_finite_array(phi, "phi")
+    if phi.shape != (F.shape[2],):
+        raise ValueError(
+            f"phi must have shape ({F.shape[2]},) (one entry per feature), got {phi.shape}"
+        )
+    demos = check_nonempty(as_demonstrations(demos), "demos", "trajectory")
+    check_index_array(demos.states, "demos states", model.n_states)
+    check_index_array(demos.actions, "demos actions", model.n_actions)
+    if horizon is not None and max(len(t) for t in demos) > horizon:
+        raise ValueError(
+            f"demos must be at most horizon = {horizon} steps long, "
+            f"got one of {max(len(t) for t in demos)}"
+        )
     soft = soft_value_iteration(
-        F @ np.asarray(phi, dtype=float),
+        F @ phi,
         T,
         gamma=gamma,
         horizon=horizon,
@@ -181,7 +236,6 @@ def maxent_log_likelihood(
         tol=1e-12,
         p0=model.p0,
     )
-    demos = as_demonstrations(demos)
     total = 0.0
     for traj in demos:
         t = np.arange(len(traj))
@@ -196,8 +250,11 @@ def maxent_log_likelihood(
 
 def _dynamics(T, gamma: float, p0, horizon: int | None):
     """The transitions as the solvers take them, and a validated model (zero reward) for the
-    sizes, ``p0`` and the forward passes."""
+    sizes, ``p0`` and the forward passes (which checks ``gamma`` and ``horizon``)."""
     if isinstance(T, TabularMDP):
         T, p0 = (T.P if T.is_sparse else T.dense_T()), T.p0
-    n_states = T.shape[0] if isinstance(T, np.ndarray) and T.ndim == 3 else T.shape[1]
+    shape = np.shape(T)
+    if len(shape) not in (2, 3):
+        raise ValueError(f"T must be (S, A, S), sparse (S * A, S) or a TabularMDP, got {shape}")
+    n_states = shape[0] if len(shape) == 3 else shape[1]
     return T, TabularMDP(T, np.zeros(n_states), gamma=gamma, p0=p0, horizon=horizon)

@@ -23,8 +23,16 @@ import numpy as np
 import torch
 from torch import nn
 
+from .._validation import (
+    as_finite_array,
+    check_choice,
+    check_finite_loss,
+    check_int,
+    check_optional_int,
+    check_real,
+)
 from ..data import as_demonstrations
-from ..nets import NeuralPolicy, Standardizer, mlp
+from ..nets import NeuralPolicy, Standardizer, check_finite_parameters, mlp
 from ..seeding import Seed, as_int
 
 LOSSES = ("cross_entropy", "mse", "gaussian")
@@ -82,22 +90,24 @@ def fit_neural_bc(
     Returns
     -------
     NeuralBCResult
+
+    Raises
+    ------
+    ValueError
+        If ``demos`` is empty, holds NaN or infinite values, states that are not vectors or
+        (discrete) actions that are not integers in [0, ``n_actions``); if ``loss`` is
+        unknown; if a count is not positive, ``lr`` not positive, ``weight_decay`` negative
+        or ``val_fraction`` outside [0, 1) or leaving no pair to train on.
+    TypeError
+        If a count is not an integer or a rate not a real number.
+    FloatingPointError
+        If the training loss (or a parameter) becomes NaN or infinite: the model diverged.
     """
     data = as_demonstrations(demos)
-    if loss not in LOSSES:
-        raise ValueError(f"loss must be one of {LOSSES}, got {loss!r}")
-    X = np.asarray(data.states, dtype=np.float32)
-    X = X.reshape(len(X), -1) if X.ndim > 2 else X
-    if X.ndim != 2 or len(X) == 0:
-        raise ValueError(f"demos states must be a non-empty (m, d) array, got shape {X.shape}")
+    X = _inputs(data.states)
+    _check_settings(len(X), loss, n_actions, epochs, batch_size, lr, weight_decay, val_fraction)
     discrete = loss == "cross_entropy"
     Y = _targets(data.actions, len(X), discrete)
-    if not 0 <= val_fraction < 1:
-        raise ValueError(f"val_fraction must lie in [0, 1), got {val_fraction}")
-    if int(epochs) != epochs or epochs < 1 or int(batch_size) != batch_size or batch_size < 1:
-        raise ValueError(
-            f"epochs and batch_size must be positive integers, got {epochs} and {batch_size}"
-        )
     seed = seed if isinstance(seed, int) else as_int(seed)
     torch.manual_seed(seed)
     gen = torch.Generator().manual_seed(seed)
@@ -108,13 +118,15 @@ def fit_neural_bc(
         (int(n_actions) if n_actions is not None else int(Y.max()) + 1) if discrete else Y.shape[1]
     )
     if discrete and Y.max() >= n_out:
-        raise ValueError(f"actions must lie in [0, {n_out}), found {int(Y.max())}")
+        raise ValueError(
+            f"demos actions must lie in [0, {n_out}) (n_actions = {n_out}), found {int(Y.max())}"
+        )
     net = nn.Sequential(Standardizer.fit(X[train]), mlp(X.shape[1], n_out, hidden))
     log_std = nn.Parameter(torch.zeros(n_out)) if loss == "gaussian" else None
     params = list(net.parameters()) + ([log_std] if log_std is not None else [])
     opt = torch.optim.Adam(params, lr=lr, weight_decay=weight_decay)
     Xt, Yt = torch.as_tensor(X), torch.as_tensor(Y)
-    history = []
+    history, step = [], 0
     for epoch in range(epochs):
         perm = torch.as_tensor(train)[torch.randperm(len(train), generator=gen)]
         total = 0.0
@@ -123,23 +135,56 @@ def fit_neural_bc(
             opt.zero_grad()
             value.backward()
             opt.step()
-            total += value.item() * len(batch)
+            total += check_finite_loss(value.item(), "fit_neural_bc", step) * len(batch)
+            step += 1
         record = {"epoch": epoch, "loss": total / len(train)}
         if n_val:
             record.update(_validation(net, Xt[val], Yt[val], loss, log_std))
         history.append(record)
+    check_finite_parameters(params, "fit_neural_bc", step)
     net.eval()
     std = None if log_std is None else log_std.detach().numpy()
     return NeuralBCResult(NeuralPolicy(net, discrete, std, greedy=greedy), history)
 
 
+def _inputs(states) -> np.ndarray:
+    """The states as a finite float32 (m, d) array (images and other arrays flattened)."""
+    X = np.asarray(states, dtype=np.float32)
+    X = X.reshape(len(X), -1) if X.ndim > 2 else X
+    if X.ndim != 2 or len(X) == 0:
+        raise ValueError(f"demos states must be a non-empty (m, d) array, got shape {X.shape}")
+    as_finite_array(X, "demos states")
+    return X
+
+
+def _check_settings(m, loss, n_actions, epochs, batch_size, lr, weight_decay, val_fraction):
+    """Check the settings of a run on ``m`` pairs (see :func:`fit_neural_bc`)."""
+    check_choice(loss, "loss", LOSSES)
+    check_optional_int(n_actions, "n_actions")
+    check_int(epochs, "epochs")
+    check_int(batch_size, "batch_size")
+    check_real(lr, "lr", low=0.0, low_open=True)
+    check_real(weight_decay, "weight_decay", low=0.0)
+    check_real(val_fraction, "val_fraction", low=0.0, high=1.0, high_open=True)
+    if int(round(val_fraction * m)) == m:
+        raise ValueError(
+            f"val_fraction = {val_fraction:g} holds out all {m} pairs: none is left to train on"
+        )
+
+
 def _targets(actions, m: int, discrete: bool) -> np.ndarray:
     Y = np.asarray(actions)
     if len(Y) != m:
-        raise ValueError(f"states and actions must have the same length, got {m} and {len(Y)}")
+        raise ValueError(
+            f"demos: states and actions must have the same length, got {m} and {len(Y)}"
+        )
+    as_finite_array(Y, "demos actions")
     if discrete:
         if Y.ndim != 1 or (Y.size and (Y.min() < 0 or not np.all(Y == np.round(Y)))):
-            raise ValueError("discrete actions must be a 1-D array of non-negative integers")
+            raise ValueError(
+                "demos actions must be a 1-D array of non-negative integers "
+                "(discrete actions, loss='cross_entropy')"
+            )
         return Y.astype(np.int64)
     Y = Y.astype(np.float32)
     return Y[:, None] if Y.ndim == 1 else Y.reshape(len(Y), -1)

@@ -34,22 +34,48 @@ import numpy as np
 from scipy.optimize import minimize
 from scipy.special import expit, log_expit
 
-from .._validation import as_finite_array
+from .._validation import as_finite_array, check_nonempty, check_real
 
 
 def preference_probability(R1, R2, rationality: float = 1.0) -> np.ndarray:
     """Bradley–Terry :math:`P(\\tau^1 \\succ \\tau^2) = \\sigma(\\beta (R_1 - R_2))`.
 
-    ``rationality`` is the labeller's :math:`\\beta` (0: she picks at random; ∞: she never errs).
+    ``rationality`` is the labeller's :math:`\\beta` (0: she picks at random; the larger, the
+    fewer her mistakes), a finite number at least 0.
+
+    Raises
+    ------
+    ValueError
+        If ``R1`` or ``R2`` is not finite, their shapes do not broadcast, or ``rationality``
+        is negative or not finite.
+    TypeError
+        If ``rationality`` is not a number.
     """
-    return expit(rationality * (np.asarray(R1, dtype=float) - np.asarray(R2, dtype=float)))
+    check_real(rationality, "rationality", low=0.0)
+    R1, R2 = as_finite_array(R1, "R1"), as_finite_array(R2, "R2")
+    try:
+        np.broadcast_shapes(R1.shape, R2.shape)
+    except ValueError:
+        raise ValueError(
+            f"R1 and R2 must have shapes that broadcast, got {R1.shape} and {R2.shape}"
+        ) from None
+    return expit(rationality * (R1 - R2))
 
 
 def label_pairs(R1, R2, rng: np.random.Generator, rationality: float = 1.0) -> np.ndarray:
     """Noisy labels: 1 where the labeller prefers the first trajectory.
 
     Drawn with :func:`preference_probability` at the labeller's ``rationality``.
+
+    Raises
+    ------
+    TypeError
+        If ``rng`` is not a :class:`numpy.random.Generator`.
+    ValueError
+        As :func:`preference_probability`.
     """
+    if not isinstance(rng, np.random.Generator):
+        raise TypeError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
     p = preference_probability(R1, R2, rationality)
     return (rng.random(p.shape) < p).astype(float)
 
@@ -62,14 +88,22 @@ def bradley_terry_loss(theta, delta, labels, l2: float = 0.0) -> tuple[float, np
 
     ``log_expit`` keeps it finite for any margin (a naive ``np.log(expit(x))`` returns
     ``-inf`` once :math:`x < -745`).
+
+    Raises
+    ------
+    ValueError
+        If an array is not finite or has the wrong shape, ``labels`` is empty, of another
+        length than ``delta`` or outside [0, 1] (soft labels are allowed), or ``l2`` is
+        negative or not finite.
     """
     theta = as_finite_array(theta, "theta", ndim=1)
     delta = as_finite_array(delta, "delta", ndim=2)
-    y = as_finite_array(labels, "labels", ndim=1)
+    y = check_nonempty(as_finite_array(labels, "labels", ndim=1), "labels", "labelled pair")
+    check_real(l2, "l2", low=0.0)
     if delta.shape != (len(y), len(theta)):
         raise ValueError(
             f"delta must have shape (n, k) = ({len(y)}, {len(theta)}) for {len(y)} labels "
-            f"and {len(theta)} weights, got {delta.shape}"
+            f"and the {len(theta)} weights of theta, got {delta.shape}"
         )
     if np.any((y < 0) | (y > 1)):
         raise ValueError("labels must lie in [0, 1] (1: the first trajectory is preferred)")
@@ -85,6 +119,14 @@ def fit_reward_model(features1, features2, labels, l2: float = 0.03) -> np.ndarr
     ``features1`` and ``features2`` (n, k) are the discounted feature sums
     :math:`\\Phi(\\tau^1_i)` and :math:`\\Phi(\\tau^2_i)` of the labelled pairs
     (:func:`~ilcourse.data.features.trajectory_features`), ``labels`` their :math:`y_i`.
+
+    Raises
+    ------
+    ValueError
+        If ``features1`` and ``features2`` are not finite (n, k) arrays of one shape,
+        ``labels`` not n finite values in [0, 1], or ``l2`` negative or not finite.
+    RuntimeError
+        If the optimiser does not converge.
     """
     features1 = as_finite_array(features1, "features1", ndim=2)
     features2 = as_finite_array(features2, "features2", ndim=2)

@@ -35,6 +35,7 @@ from typing import Any
 
 import numpy as np
 
+from .._validation import check_callable, check_int, check_real
 from ..data import Demonstrations, rollout_steps
 from ..policies import MixturePolicy, as_policy
 from ..seeding import Seed, generator, spawn
@@ -44,9 +45,15 @@ from .dagger import _default_learner, expert_labels, mean_return
 def expert_probability(k: int, mixing_rate: float) -> float:
     """Probability :math:`(1-\\beta)^{k-1}` of executing the expert while collecting round ``k``.
 
-    Rounds are numbered k = 1, 2, ...; :math:`\\beta` is the ``mixing_rate``.
+    Rounds are numbered k = 1, 2, ...; :math:`\\beta` is the ``mixing_rate``, in (0, 1].
+
+    Raises
+    ------
+    ValueError, TypeError
+        If ``k`` is not a positive integer or ``mixing_rate`` not a number in (0, 1].
     """
-    _check(k, mixing_rate)
+    check_int(k, "k")
+    _check_mixing_rate(mixing_rate)
     return (1.0 - mixing_rate) ** (k - 1)
 
 
@@ -54,18 +61,21 @@ def smile_weights(n: int, mixing_rate: float) -> np.ndarray:
     """Normalised weights of components 1..n, :math:`w_i \\propto (1-\\beta)^{i-1}`.
 
     :math:`w_i = (1-\\beta)^{i-1} / \\sum_{j=1}^{n} (1-\\beta)^{j-1}`, with :math:`\\beta`
-    the ``mixing_rate``.
+    the ``mixing_rate``, in (0, 1].
+
+    Raises
+    ------
+    ValueError, TypeError
+        If ``n`` is not a positive integer or ``mixing_rate`` not a number in (0, 1].
     """
-    _check(n, mixing_rate)
+    check_int(n, "n")
+    _check_mixing_rate(mixing_rate)
     w = (1.0 - mixing_rate) ** np.arange(n)
     return w / w.sum()
 
 
-def _check(k: int, mixing_rate: float) -> None:
-    if not 0 < mixing_rate <= 1:
-        raise ValueError(f"mixing_rate must lie in (0, 1], got {mixing_rate!r}")
-    if int(k) != k or k < 1:
-        raise ValueError(f"rounds are numbered from 1, got {k!r}")
+def _check_mixing_rate(mixing_rate: float) -> None:
+    check_real(mixing_rate, "mixing_rate", low=0.0, high=1.0, low_open=True)
 
 
 @dataclass
@@ -119,12 +129,21 @@ def smile(
     Returns
     -------
     SmileResult
+
+    Raises
+    ------
+    ValueError
+        If ``n_iters`` or ``steps_per_iter`` is below 1, or ``mixing_rate`` lies outside (0, 1].
+    TypeError
+        If a count is not an integer, ``mixing_rate`` not a number, ``learner`` not callable,
+        or ``expert_policy`` not a policy, an array or a callable.
     """
-    if int(n_iters) != n_iters or n_iters < 1:
-        raise ValueError(f"n_iters must be a positive integer, got {n_iters!r}")
-    _check(1, mixing_rate)
-    learner = learner if learner is not None else _default_learner(env)
-    expert = as_policy(expert_policy, n_actions=getattr(env.action_space, "n", None))
+    check_int(n_iters, "n_iters")
+    _check_mixing_rate(mixing_rate)
+    check_int(steps_per_iter, "steps_per_iter")
+    learner = _default_learner(env) if learner is None else check_callable(learner, "learner")
+    n_actions = getattr(env.action_space, "n", None)
+    expert = as_policy(expert_policy, n_actions=n_actions, name="expert_policy")
     components, history, queries = [], [], 0
     for k, child in enumerate(spawn(seed, n_iters), start=1):
         p = expert_probability(k, mixing_rate)

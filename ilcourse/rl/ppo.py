@@ -43,7 +43,16 @@ import numpy as np
 import torch
 from torch import nn
 
-from ..nets import NeuralPolicy, Standardizer, mlp, torch_threads
+from .._validation import (
+    check_callable,
+    check_discount,
+    check_finite_loss,
+    check_int,
+    check_optional_int,
+    check_probability,
+    check_real,
+)
+from ..nets import NeuralPolicy, Standardizer, check_finite_parameters, mlp, torch_threads
 from ..seeding import Seed, as_int, spawn
 
 
@@ -54,6 +63,16 @@ class PPOConfig:
     ``n_steps`` is per environment and rollout (``n_envs * n_steps`` transitions per
     update); ``anneal_lr`` decays the step size linearly to 0 over the run (a steadier final
     policy).
+
+    Raises
+    ------
+    TypeError, ValueError
+        If a count (``n_envs``, ``n_steps``, ``n_epochs``, ``minibatch_size``) is not a
+        positive integer, ``gamma`` is outside (0, 1], ``gae_lambda`` outside [0, 1],
+        ``clip``, ``lr`` or ``max_grad_norm`` not positive (``max_grad_norm`` may be
+        ``inf``: no clipping), or ``ent_coef`` or ``vf_coef``
+        negative (``hidden`` is checked where the networks are built, by
+        :func:`~ilcourse.nets.mlp`).
     """
 
     n_envs: int = 8
@@ -69,6 +88,18 @@ class PPOConfig:
     max_grad_norm: float = 0.5
     hidden: tuple[int, ...] = (64, 64)
     anneal_lr: bool = True
+
+    def __post_init__(self) -> None:
+        for name in ("n_envs", "n_steps", "n_epochs", "minibatch_size"):
+            check_int(getattr(self, name), name)
+        check_discount(self.gamma, "gamma")
+        check_probability(self.gae_lambda, "gae_lambda")
+        for name in ("clip", "lr"):
+            check_real(getattr(self, name), name, low=0.0, low_open=True)
+        if self.max_grad_norm != float("inf"):  # inf: no clipping
+            check_real(self.max_grad_norm, "max_grad_norm", low=0.0, low_open=True)
+        for name in ("ent_coef", "vf_coef"):
+            check_real(getattr(self, name), name, low=0.0)
 
 
 class ActorCritic(nn.Module):
@@ -297,12 +328,37 @@ def start_run(
     ``seed`` is split (:func:`~ilcourse.seeding.spawn`) into the seeds of the initial weights
     and the actions sampled in rollouts (torch's global generator), of the minibatch order,
     and of the environments' first reset.
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``config`` is not a :class:`PPOConfig`, ``max_episode_steps`` not a positive
+        integer (or None), ``env_id``'s actions not discrete or its observations not
+        vectors, or ``model`` not an :class:`ActorCritic` for observations of that width.
     """
+    if not isinstance(config, PPOConfig):
+        raise TypeError(f"config must be a PPOConfig, got {type(config).__name__}")
+    check_optional_int(max_episode_steps, "max_episode_steps")
+    if model is not None and not isinstance(model, ActorCritic):
+        raise TypeError(f"model must be an ActorCritic, got {type(model).__name__}")
     init_seed, shuffle_seed, env_seed = (as_int(s) for s in spawn(seed, 3))
     torch.manual_seed(init_seed)
     generator = torch.Generator().manual_seed(shuffle_seed)
     envs = make_vector_env(env_id, config.n_envs, max_episode_steps)
-    obs_dim, n_actions = envs.single_observation_space.shape[0], int(envs.single_action_space.n)
+    obs_space, action_space = envs.single_observation_space, envs.single_action_space
+    if not hasattr(action_space, "n") or len(obs_space.shape) != 1:
+        envs.close()
+        raise ValueError(
+            f"env_id must have vector observations and discrete actions; {env_id!r} has "
+            f"{obs_space} and {action_space}"
+        )
+    obs_dim, n_actions = obs_space.shape[0], int(action_space.n)
+    if model is not None and len(model.standardizer.mean) != obs_dim:
+        envs.close()
+        raise ValueError(
+            f"model takes observations of {len(model.standardizer.mean)} features; "
+            f"{env_id!r} has {obs_dim}"
+        )
     model = model or ActorCritic(obs_dim, n_actions, config.hidden)
     optimizer = torch.optim.Adam(model.parameters(), lr=config.lr, foreach=True)
     return Run(envs, model, optimizer, Collector(envs, env_seed), generator)
@@ -316,12 +372,29 @@ def env_reward(batch: Rollout) -> tuple[Rollout, np.ndarray, dict]:
     return batch, batch.env_rewards, {}
 
 
+def check_loop_settings(total_steps, callback, reward: RewardHook = env_reward) -> None:
+    """Check :func:`train`'s ``total_steps`` (a positive integer), ``callback`` (callable or
+    None) and ``reward`` (callable); :func:`ppo` and GAIL call it before building anything.
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``total_steps`` is not a positive integer or ``callback`` or ``reward`` not
+        callable.
+    """
+    check_int(total_steps, "total_steps")
+    if callback is not None:
+        check_callable(callback, "callback")
+    check_callable(reward, "reward")
+
+
 def train(
     run: Run,
     config: PPOConfig,
     total_steps: int,
     reward: RewardHook = env_reward,
     callback: Callable[[NeuralPolicy, dict], bool] | None = None,
+    learner: str = "ppo",
 ) -> list[dict]:
     """PPO's loop for ``total_steps`` environment steps: collect, reward, update. Returns the
     history, one row per round.
@@ -332,6 +405,13 @@ def train(
     ``return`` (mean true return of the episodes that ended in the round, NaN if none did),
     the hook's statistics, and :func:`ppo_update`'s. ``callback(policy, row)``, with
     ``policy`` the actor's greedy policy, is called after every round; True stops the run.
+
+    Raises
+    ------
+    FloatingPointError
+        If a round's policy or value loss, or at the end a parameter, is NaN or infinite;
+        the message names ``learner`` and the environment step. (:func:`ppo` and GAIL check
+        the other arguments, by :func:`check_loop_settings`.)
     """
     policy, history, steps = run.model.policy(), [], 0
     while steps < total_steps:
@@ -340,10 +420,12 @@ def train(
         steps += batch.n_transitions
         batch, rewards, stats = reward(batch)
         losses = ppo_update(run.model, run.optimizer, batch, rewards, config, run.generator)
+        check_finite_loss(losses["policy_loss"] + losses["value_loss"], learner, steps)
         history.append({"steps": steps, "return": batch.mean_return(), **stats, **losses})
         if callback is not None and callback(policy, history[-1]):
             break
     run.envs.close()
+    check_finite_parameters(run.model.parameters(), learner, steps)
     return history
 
 
@@ -373,7 +455,16 @@ def ppo(
 
     ``reward`` is :func:`train`'s hook, by default the environment's own reward; GAIL
     (:func:`~ilcourse.learners.gail.gail`) runs the same loop with its discriminator's.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`start_run` and :func:`train` (``total_steps``, ``reward``, ``callback``),
+        before the first step.
+    FloatingPointError
+        If the training diverges (see :func:`train`).
     """
+    check_loop_settings(total_steps, callback, reward)
     config = config or PPOConfig()
     run = start_run(env_id, config, seed, max_episode_steps, model)
     history = train(run, config, total_steps, reward, callback)

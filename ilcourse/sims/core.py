@@ -49,6 +49,8 @@ class Control:
     def __post_init__(self) -> None:
         if not self.values:
             raise ValueError(f"control {self.name!r} needs at least one value")
+        if any(v in self.values[:i] for i, v in enumerate(self.values)):
+            raise ValueError(f"control {self.name!r}: values must be distinct, got {self.values}")
         default = self.values[0] if self.default is None else self.default
         if default not in self.values:
             raise ValueError(
@@ -104,6 +106,9 @@ class Simulation:
             raise ValueError(
                 f"simulation name must be letters, digits and dashes, got {self.name!r}"
             )
+        names = [c.name for c in self.controls]
+        if len(set(names)) < len(names):
+            raise ValueError(f"{self.name}: controls must have distinct names, got {names}")
 
     # -- the pure part ----------------------------------------------------------
     def defaults(self) -> dict[str, Any]:

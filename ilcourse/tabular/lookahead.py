@@ -25,8 +25,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validation import as_finite_array
-from .mdp import TabularMDP
+from .._validation import as_finite_array, check_int, check_real
+from .mdp import TabularMDP, check_mdp
 
 
 def lookahead_q(mdp: TabularMDP, depth: int, leaf_value=None) -> np.ndarray:
@@ -45,11 +45,11 @@ def lookahead_q(mdp: TabularMDP, depth: int, leaf_value=None) -> np.ndarray:
 
     Raises
     ------
-    ValueError
+    TypeError, ValueError
         If ``depth`` is not a positive integer or ``leaf_value`` has the wrong shape.
     """
-    if isinstance(depth, bool) or not isinstance(depth, int | np.integer) or depth < 1:
-        raise ValueError(f"depth must be a positive integer, got {depth!r}")
+    check_mdp(mdp)
+    depth = check_int(depth, "depth")
     U = (
         np.zeros(mdp.n_states)
         if leaf_value is None
@@ -57,7 +57,7 @@ def lookahead_q(mdp: TabularMDP, depth: int, leaf_value=None) -> np.ndarray:
     )
     if U.shape != (mdp.n_states,):
         raise ValueError(f"leaf_value must have shape ({mdp.n_states},), got {U.shape}")
-    for _ in range(int(depth)):
+    for _ in range(depth):
         Q = mdp.q_values(U)
         U = Q.max(axis=1)
     return Q
@@ -83,6 +83,7 @@ def lookahead_policy(
     >>> lookahead_policy(world.mdp, 4)[0]  # now the search reaches it: go right
     array([0., 1., 0., 0.])
     """
+    rtol = check_real(rtol, "rtol", low=0.0)
     Q = lookahead_q(mdp, depth, leaf_value)
     best = Q.max(axis=1, keepdims=True)
     tied = Q >= best - rtol * np.maximum(1.0, np.abs(best))

@@ -24,7 +24,14 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from .._validation import ROW_SUM_TOL, as_finite_array, check_distribution_rows, check_index_array
+from .._validation import (
+    ROW_SUM_TOL,
+    as_finite_array,
+    check_discount,
+    check_distribution_rows,
+    check_index_array,
+    check_optional_int,
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -75,11 +82,12 @@ class TabularMDP:
         if p0.shape != (n_states,):
             raise ValueError(f"p0 must have shape ({n_states},), got {p0.shape}")
         check_distribution_rows(p0, "p0")
-        _check_gamma_horizon(self.gamma, self.horizon)
+        gamma, horizon = _check_gamma_horizon(self.gamma, self.horizon)
         object.__setattr__(self, "P", P)
         object.__setattr__(self, "R", R)
         object.__setattr__(self, "p0", p0)
-        object.__setattr__(self, "gamma", float(self.gamma))
+        object.__setattr__(self, "gamma", gamma)
+        object.__setattr__(self, "horizon", horizon)
 
     @property
     def n_states(self) -> int:
@@ -142,6 +150,13 @@ class TabularMDP:
         return TabularMDP(T, R, self.gamma, self.p0, self.horizon)
 
 
+def check_mdp(mdp, name: str = "mdp") -> TabularMDP:
+    """Return ``mdp`` after checking it is a :class:`TabularMDP` (not, say, a bare ``T``)."""
+    if not isinstance(mdp, TabularMDP):
+        raise TypeError(f"{name} must be a TabularMDP, got {type(mdp).__name__}")
+    return mdp
+
+
 def _transition_matrix(T) -> tuple[np.ndarray | sp.csr_matrix, int, int]:
     """Validate ``T`` and return it as the (S*A, S) matrix ``P`` together with S and A."""
     if sp.issparse(T):
@@ -162,19 +177,27 @@ def _transition_matrix(T) -> tuple[np.ndarray | sp.csr_matrix, int, int]:
             n_actions = P.shape[0] // n_states
             s, a = divmod(int(bad[0]), n_actions)
             raise ValueError(f"T rows must sum to 1; T(.|s={s}, a={a}) sums to {sums[bad[0]]:.6g}")
+        _check_sizes(n_states, P.shape[0] // n_states)
         return P, n_states, P.shape[0] // n_states
     T = as_finite_array(T, "T", ndim=3)
     n_states, n_actions, n_next = T.shape
     if n_next != n_states:
         raise ValueError(f"T must have shape (S, A, S); got {T.shape}")
+    _check_sizes(n_states, n_actions)
     check_distribution_rows(T, "T")
     return T.reshape(n_states * n_actions, n_states), n_states, n_actions
 
 
-def _check_gamma_horizon(gamma: float, horizon: int | None) -> None:
-    if horizon is not None and (int(horizon) != horizon or horizon < 1):
-        raise ValueError(f"horizon must be a positive integer or None, got {horizon!r}")
-    if not 0 < gamma <= 1:
-        raise ValueError(f"gamma must lie in (0, 1], got {gamma!r}")
+def _check_sizes(n_states: int, n_actions: int) -> None:
+    if n_states < 1 or n_actions < 1:
+        raise ValueError(
+            f"T must describe at least one state and one action, got S={n_states}, A={n_actions}"
+        )
+
+
+def _check_gamma_horizon(gamma, horizon) -> tuple[float, int | None]:
+    horizon = check_optional_int(horizon, "horizon")
+    gamma = check_discount(gamma)
     if gamma == 1 and horizon is None:
         raise ValueError("gamma = 1 needs a finite horizon; pass horizon=H or use gamma < 1")
+    return gamma, horizon

@@ -21,9 +21,9 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from .._validation import check_distribution_rows
+from .._validation import as_finite_array, check_distribution_rows, check_int, check_optional_int
 from ..policies import MixturePolicy, as_policy_matrix
-from .mdp import TabularMDP
+from .mdp import TabularMDP, check_mdp
 
 
 def _per_episode(policy) -> bool:
@@ -73,8 +73,8 @@ def state_distributions(mdp: TabularMDP, policy, horizon: int) -> np.ndarray:
     ndarray, shape (horizon + 1, S)
         Each row sums to 1.
     """
-    if horizon < 0:
-        raise ValueError(f"horizon must be non-negative, got {horizon}")
+    check_mdp(mdp)
+    horizon = check_int(horizon, "horizon", minimum=0)
     if _per_episode(policy):
         return _mixed(state_distributions, policy, mdp, horizon)
     steps = _policy_steps(mdp, policy, horizon)
@@ -104,6 +104,7 @@ def reach_probabilities(mdp: TabularMDP, policy, targets: np.ndarray, horizon: i
     -------
     ndarray, shape (horizon + 1,), non-decreasing
     """
+    check_mdp(mdp)
     targets = np.asarray(targets, dtype=bool)
     if targets.shape != (mdp.n_states,):
         raise ValueError(
@@ -131,6 +132,8 @@ def occupancy(mdp: TabularMDP, policy, horizon: int | None = None) -> np.ndarray
     mass :math:`(1-\\gamma^{H+1})/(1-\\gamma)`, or :math:`H + 1` for :math:`\\gamma = 1`).
     Chapters 4–5 turn it into feature expectations.
     """
+    check_mdp(mdp)
+    horizon = check_optional_int(horizon, "horizon", minimum=0)
     if _per_episode(policy):
         return _mixed(occupancy, policy, mdp, horizon)
     if horizon is not None:
@@ -169,8 +172,9 @@ def feature_expectations(
     -------
     ndarray, shape (k,)
     """
-    F = np.asarray(features, dtype=float)
-    S, A = mdp.n_states, mdp.n_actions
+    F = as_finite_array(features, "features", ndim=(2, 3))
+    S, A = check_mdp(mdp).n_states, mdp.n_actions
+    horizon = check_optional_int(horizon, "horizon")
     if not (F.ndim == 2 and F.shape[0] == S) and not (F.ndim == 3 and F.shape[:2] == (S, A)):
         raise ValueError(f"features must have shape ({S}, k) or ({S}, {A}, k), got {F.shape}")
     if _per_episode(policy):

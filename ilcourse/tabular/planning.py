@@ -27,8 +27,9 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .._validation import as_finite_array, check_int, check_real
 from ..policies import MixturePolicy, as_policy_matrix
-from .mdp import TabularMDP
+from .mdp import TabularMDP, check_mdp
 
 
 @dataclass(frozen=True)
@@ -59,6 +60,10 @@ class PlanningResult:
 
 def bellman_residual(mdp: TabularMDP, V: np.ndarray) -> float:
     """Sup-norm Bellman optimality residual :math:`\\| \\max_a Q_V(\\cdot, a) - V \\|_\\infty`."""
+    check_mdp(mdp)
+    V = as_finite_array(V, "V", ndim=1)
+    if V.shape != (mdp.n_states,):
+        raise ValueError(f"V must have shape ({mdp.n_states},), got {V.shape}")
     return float(np.max(np.abs(mdp.q_values(V).max(axis=1) - V)))
 
 
@@ -82,11 +87,18 @@ def value_iteration(mdp: TabularMDP, tol: float = 1e-8, max_iters: int = 100_000
     Returns
     -------
     PlanningResult
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``mdp`` is not a :class:`TabularMDP`, ``tol`` is not a positive number or
+        ``max_iters`` not a positive integer.
     """
+    check_mdp(mdp)
+    tol = check_real(tol, "tol", low=0.0, low_open=True)
+    max_iters = check_int(max_iters, "max_iters")
     if mdp.horizon is not None:
         return _backward_induction(mdp)
-    if tol <= 0:
-        raise ValueError(f"tol must be positive, got {tol!r}")
     V = np.zeros(mdp.n_states)
     for n in range(1, max_iters + 1):
         Q = mdp.q_values(V)
@@ -118,6 +130,8 @@ def policy_iteration(mdp: TabularMDP, max_iters: int = 1_000) -> PlanningResult:
         ``n_iters`` counts policy evaluations; ``policy`` breaks ties towards the lowest
         action index, as :func:`value_iteration` does.
     """
+    check_mdp(mdp)
+    max_iters = check_int(max_iters, "max_iters")
     if mdp.horizon is not None:
         raise ValueError(
             "policy_iteration needs an infinite-horizon mdp (horizon=None); "
@@ -172,6 +186,7 @@ def policy_evaluation(mdp: TabularMDP, policy) -> np.ndarray:
     -------
     ndarray, shape (S,) or, for a finite horizon, (H + 1, S)
     """
+    check_mdp(mdp)
     if isinstance(policy, MixturePolicy) and policy.per == "episode":
         return sum(
             w * policy_evaluation(mdp, c)

@@ -29,17 +29,28 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import as_finite_array
+from .._validation import as_finite_array, check_int, check_real
 from ..policies import TabularPolicy, TimeIndexedPolicy
 from .mdp import TabularMDP
 
 
 def logsumexp_rows(Q: np.ndarray) -> np.ndarray:
-    """:math:`\\log \\sum_a \\exp Q(\\cdot, a)` along the last axis, shifted by the maximum."""
+    """:math:`\\log \\sum_a \\exp Q(\\cdot, a)` along the last axis, shifted by the maximum.
+
+    Raises ``ValueError`` if ``Q`` has fewer than two dimensions, or if a row holds NaN or
+    :math:`+\\infty` (checked on the result, one number per row, to keep the inner loop fast).
+    """
+    if np.ndim(Q) < 2:
+        raise ValueError(
+            f"Q must have shape (..., A) with at least 2 dimensions, got {np.shape(Q)}"
+        )
     # (A, ...): reducing over a leading axis is 3x faster than over a short last one
     QT = np.ascontiguousarray(np.moveaxis(Q, -1, 0))
     m = QT.max(axis=0)
-    return m + np.log(np.exp(QT - m).sum(axis=0))
+    out = m + np.log(np.exp(QT - m).sum(axis=0))
+    if not np.all(np.isfinite(out)):
+        raise ValueError("Q contains NaN or infinite values: its log-sum-exp is not finite")
+    return out
 
 
 @dataclass(frozen=True)
@@ -125,8 +136,7 @@ def soft_value_iteration(
     mdp = TabularMDP(T, as_finite_array(R, "R", ndim=(1, 2)), gamma=gamma, p0=p0, horizon=horizon)
     if horizon is not None:
         return _finite(mdp)
-    if n_iters < 1 or tol <= 0:
-        raise ValueError(f"n_iters must be >= 1 and tol > 0, got {n_iters} and {tol}")
+    n_iters, tol = check_int(n_iters, "n_iters"), check_real(tol, "tol", low=0, low_open=True)
     V = np.zeros(mdp.n_states) if V0 is None else as_finite_array(V0, "V0", ndim=1)
     if V.shape != (mdp.n_states,):
         raise ValueError(f"V0 must have shape ({mdp.n_states},), got {V.shape}")

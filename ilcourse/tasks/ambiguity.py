@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validation import as_finite_array
 from ..envs.gridworld import GridWorld
 from ..tabular import (
     TabularMDP,
@@ -62,11 +63,13 @@ def describe_reward(world: GridWorld, expert: np.ndarray, reward: np.ndarray, po
 
     ``policy`` defaults to the reward's optimal policy (policy iteration, ties to the
     lowest action index). The mismatch is :math:`\\|\\mu_\\pi - \\mu_E\\|_1 / \\|\\mu_E\\|_1` with
-    one-hot state features (the discounted state occupancies).
+    one-hot state features (the discounted state occupancies). ``reward`` is a finite state
+    reward, shape (S,).
     """
-    model = world.mdp.with_reward(
-        np.repeat(np.asarray(reward, dtype=float)[:, None], world.mdp.n_actions, axis=1)
-    )
+    reward = as_finite_array(reward, "reward")
+    if reward.shape != (world.mdp.n_states,):
+        raise ValueError(f"reward must have shape ({world.mdp.n_states},), got {reward.shape}")
+    model = world.mdp.with_reward(np.repeat(reward[:, None], world.mdp.n_actions, axis=1))
     optimal = policy_iteration(model)
     policy = optimal.policy if policy is None else policy
     regret = float(model.p0 @ (optimal.V - policy_evaluation(model, expert)))

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._validation import check_int
 from ..data import Demonstrations, rollout
 from ..envs.gridworld import GridWorld
 from ..experts import optimal_expert
@@ -60,9 +61,11 @@ def apprenticeship_task(seed: Seed, n_trajectories: int) -> ApprenticeshipTask:
     """The task of ``seed``: its world and ``n_trajectories`` expert demonstrations.
 
     The first :math:`m` demonstrations do not depend on how many more are drawn.
+    ``n_trajectories`` must be a positive integer.
     """
     from ..envs.gym_gridworld import GridWorldEnv
 
+    check_int(n_trajectories, "n_trajectories")
     world_seed, demo_seed = spawn(seed, 2)
     world, F, w = apprenticeship_world(world_seed)
     expert = optimal_expert(world.mdp)

@@ -18,6 +18,7 @@ from functools import partial
 
 import numpy as np
 
+from .._validation import check_int
 from ..data import (
     Demonstrations,
     Trajectory,
@@ -329,6 +330,8 @@ def learn_on_budget(
     demonstrations, SMILe's first round the expert's own rollouts). Returns
     {name: (policy (S, A), seconds to learn)}.
     """
+    check_int(horizon, "horizon")
+    check_int(budget, "budget")
     if budget % ROUND:
         raise ValueError(f"budget must be a multiple of ROUND={ROUND}, got {budget}")
     seeds = _budget_seeds(seed)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from .._validation import check_choice, check_optional_int
+
 WIDE_START = (
     [-1.2, -0.07],
     [0.5, 0.07],
@@ -11,14 +13,14 @@ WIDE_START = (
 def mountain_car_env(start: str = "expert", max_episode_steps: int | None = None):
     """``MountainCar-v0`` from its own start (``"expert"``) or anywhere in the box (``"wide"``).
 
-    ``max_episode_steps`` replaces Gymnasium's 200-step limit when given.
+    ``max_episode_steps`` replaces Gymnasium's 200-step limit when given (a positive integer).
     """
     import gymnasium as gym
 
     from ..envs.wrappers import UniformStart
 
-    if start not in ("expert", "wide"):
-        raise ValueError(f"start must be 'expert' or 'wide', got {start!r}")
+    check_choice(start, "start", ("expert", "wide"))
+    check_optional_int(max_episode_steps, "max_episode_steps")
     kwargs = {} if max_episode_steps is None else {"max_episode_steps": max_episode_steps}
     env = gym.make("MountainCar-v0", **kwargs)
     return UniformStart(env, *WIDE_START) if start == "wide" else env

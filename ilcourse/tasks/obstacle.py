@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._validation import check_choice
 from ..data import rollout
 from ..envs.obstacle import ObstacleEnv, ObstacleSpec
 from ..learners.action_chunks import (
@@ -70,8 +71,7 @@ def start_window(x: float = 0.0, y: float = SPEC.start[1]) -> np.ndarray:
 def train_learner(method: str, demos, seed: Seed, pred_horizon: int = PRED_HORIZON) -> Trained:
     """Train ``method`` (one of :data:`METHODS`) on ``demos`` with prediction horizon
     ``pred_horizon`` (1 for "mse"); receding horizon executes max(1, min(8, H/2)) steps."""
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    check_choice(method, "method", METHODS)
     horizon = 1 if method == "mse" else pred_horizon
     common = {"obs_horizon": OBS_HORIZON, "pred_horizon": horizon, "seed": seed}
     execute = max(1, min(EXECUTE, horizon // 2))
