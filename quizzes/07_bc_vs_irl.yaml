@@ -86,4 +86,4 @@ questions:
         feedback: "No: the least mud count tests one reward direction only. For another, seed 3's demonstrations did better than any policy can in expectation (matching gap 0.065 > 0), so no reward matches them, and the residual stays at 0.076, above the gap."
       - text: "With enough iterations every seed would recover exactly (−1, −20)."
         correct: false
-        feedback: "No: the reward is not identified by the behaviour. Even on the seeds where the fit converges, the weights differ from the truth and from each other."
+        feedback: "No: the reward is not identified by the behaviour. Even for the random seeds where the fit converges, the weights differ from the truth and from each other."

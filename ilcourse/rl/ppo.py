@@ -325,7 +325,7 @@ def start_run(
     """Seed torch, build the environments, a fresh (or the given) actor-critic, its optimiser
     and a collector.
 
-    ``seed`` is split (:func:`~ilcourse.seeding.spawn`) into the seeds of the initial weights
+    ``seed`` is split (:func:`~ilcourse.seeding.spawn`) into the random seeds of the initial weights
     and the actions sampled in rollouts (torch's global generator), of the minibatch order,
     and of the environments' first reset.
 
