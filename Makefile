@@ -36,7 +36,7 @@ test: $(STAMP)
 	rm -rf _build
 	$(BIN)/jupyter-book build . -W -n --keep-going --quiet
 	$(BIN)/python tools/page_weights.py _build/html --limit-mb 5
-	tools/ensure_browser.sh
+	tools/ensure_tools.sh
 	$(BIN)/python -m pytest tests chapters --nbval --nbval-current-env --nbval-cell-timeout=600 -p no:cacheprovider
 
 notebooks: $(STAMP)

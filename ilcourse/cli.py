@@ -6,9 +6,11 @@
     run one (with J parallel jobs where it has several runs), print its results as tables,
     and optionally write them to FILE as JSON or store them in the package (the stored
     results a notebook reads for a sweep too long to re-run there);
-``python -m ilcourse grade NOTEBOOK... [--timeout S]``
-    execute learners' copies of a chapter and print a score table (see :mod:`ilcourse.grading`);
-    the exit code is 1 when a notebook could not be graded fully (its ``problem`` column).
+``python -m ilcourse grade NOTEBOOK... [--seed N] [--timeout S] [--jobs J] [--csv FILE]``
+    execute learners' copies of a chapter, each in its own sandbox, grade their exercises on
+    cases drawn from the grading seed (random and printed unless given) and their recorded
+    quiz answers, print a score table and optionally write a CSV gradebook (see
+    :mod:`ilcourse.grading`); the exit code is 1 when a notebook could not be graded fully.
 
 The arguments are checked before any work starts; an error is one line on stderr and a
 non-zero exit code (2, as for argparse's own usage errors).
@@ -19,12 +21,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import secrets
 import sys
 from pathlib import Path
 from typing import Any
 
 from . import experiments
-from ._validation import check_int
+from ._validation import check_int, check_real
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -55,7 +58,31 @@ def main(argv: list[str] | None = None) -> int:
     )
     grade.add_argument("notebooks", nargs="+", metavar="NOTEBOOK")
     grade.add_argument(
+        "--seed", type=int, help="grading seed of the exercises' cases (default: random, printed)"
+    )
+    grade.add_argument(
         "--timeout", type=int, default=300, help="time limit per cell in seconds (default 300)"
+    )
+    grade.add_argument(
+        "--case-timeout",
+        type=float,
+        default=10.0,
+        metavar="S",
+        help="time limit of one call of a learner's function in seconds (default 10)",
+    )
+    grade.add_argument("--jobs", type=int, default=1, help="submissions graded at once (default 1)")
+    grade.add_argument("--csv", metavar="FILE", help="also write the gradebook to FILE as CSV")
+    grade.add_argument(
+        "--isolation",
+        choices=("auto", "bubblewrap", "rlimits"),
+        default="auto",
+        help="auto (default): bubblewrap when it works here, else resource limits only",
+    )
+    grade.add_argument(
+        "--memory", type=int, default=6144, metavar="MiB", help="memory limit per kernel"
+    )
+    grade.add_argument(
+        "--cpu", type=int, default=3600, metavar="S", help="CPU-time limit per kernel in seconds"
     )
     args = parser.parse_args(argv)
     if args.command == "grade":
@@ -64,14 +91,29 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _grade(args: argparse.Namespace) -> int:
-    from .grading import format_grades, grade_notebook
+    from .grading import Limits, Sandbox, format_grades, grade_class, write_csv
 
     try:
         check_int(args.timeout, "--timeout")
-    except ValueError as err:
-        return _error(err)
-    grades = [grade_notebook(path, timeout=args.timeout) for path in args.notebooks]
+        check_int(args.jobs, "--jobs", minimum=1)
+        check_real(args.case_timeout, "--case-timeout", low=0.0, low_open=True)
+        if args.seed is not None:
+            check_int(args.seed, "--seed", minimum=0)
+        if args.csv:
+            _check_writable(Path(args.csv), "--csv")
+        limits = Limits(memory_mb=args.memory, cpu_seconds=args.cpu)
+        sandbox = Sandbox(args.isolation, limits)
+    except (ValueError, RuntimeError) as err:
+        return _error(str(err).replace("memory_mb", "--memory").replace("cpu_seconds", "--cpu"))
+    seed = args.seed if args.seed is not None else secrets.randbelow(2**31)
+    print(f"# grading seed {seed}; isolation: {sandbox.describe()}")
+    grades = grade_class(
+        args.notebooks, seed, args.timeout, sandbox, args.jobs, case_timeout=args.case_timeout
+    )
     print(format_grades(grades))
+    if args.csv:
+        write_csv(grades, args.csv)
+        print(f"wrote {args.csv}")
     failed = sum(bool(g.problem) for g in grades)
     if failed:
         print(f"error: {failed} of {len(grades)} notebook(s) not graded fully", file=sys.stderr)

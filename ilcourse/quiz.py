@@ -39,7 +39,7 @@ import math
 import random
 import re
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -229,10 +229,16 @@ def _field(d: dict, name: str, kind, where: str, required: bool = True):
 
 
 def to_jupyterquiz(quiz: Quiz) -> list[dict]:
-    """The quiz in jupyterquiz's JSON question format, every text escaped (:func:`escape_text`)."""
+    """The quiz in jupyterquiz's JSON question format, every text escaped (:func:`escape_text`).
+
+    Each question starts with its id in brackets and each choice with its number, so that a
+    learner can type the answers for :func:`record_answers` (the choices keep the file's
+    order).
+    """
     out = []
     for q in quiz.questions:
         extra = f" {q.explanation}" if q.explanation else ""
+        question = escape_text(f"[{q.id}] {q.question}")
         if q.type == "numeric":
             lo, hi = q.answer - q.tolerance, q.answer + q.tolerance
             answers = [
@@ -244,19 +250,19 @@ def to_jupyterquiz(quiz: Quiz) -> list[dict]:
                 },
                 {"type": "default", "feedback": escape_text(q.feedback_wrong)},
             ]
-            out.append({"question": escape_text(q.question), "type": "numeric", "answers": answers})
+            out.append({"question": question, "type": "numeric", "answers": answers})
         else:
             answers = [
                 {
-                    "answer": escape_text(c.text),
+                    "answer": escape_text(f"{number}. {c.text}"),
                     "correct": c.correct,
                     "feedback": escape_text(c.feedback + (extra if c.correct else "")),
                 }
-                for c in q.choices
+                for number, c in enumerate(q.choices, start=1)
             ]
             out.append(
                 {
-                    "question": escape_text(q.question),
+                    "question": question,
                     "type": "multiple_choice" if q.type == "single" else "many_choice",
                     "answers": answers,
                 }
@@ -311,12 +317,19 @@ QUIZ_MIME = "application/vnd.ilcourse.quiz+json"
 
 @dataclass(frozen=True)
 class QuizAnswers:
-    """Answers a learner recorded with :func:`record_answers`, scored against the quiz file."""
+    """Answers a learner recorded with :func:`record_answers`, scored against the quiz file.
+
+    ``answers`` keeps the answers themselves (choice numbers as ints, a multiple-choice answer
+    as a sorted list, numbers as floats): they travel in the output's metadata, from which
+    the instructor's grader takes the answers alone and scores them again against its own
+    copy of the quiz file (the counts shown here are feedback, never a grade).
+    """
 
     chapter: int
     correct: tuple[str, ...]
     wrong: tuple[str, ...]
     total: int
+    answers: dict[str, Any] = field(default_factory=dict)
 
     def record(self) -> dict:
         return {
@@ -335,7 +348,9 @@ class QuizAnswers:
         return text + (f"; revisit: {', '.join(self.wrong)}" if self.wrong else "")
 
     def _repr_mimebundle_(self, include=None, exclude=None) -> tuple[dict, dict]:
-        return {"text/plain": str(self)}, {QUIZ_MIME: self.record()}
+        return {"text/plain": str(self)}, {
+            QUIZ_MIME: {"chapter": self.chapter, "answers": self.answers}
+        }
 
 
 def record_answers(chapter: int, answers: dict[str, Any]) -> QuizAnswers:
@@ -371,7 +386,17 @@ def record_answers(chapter: int, answers: dict[str, Any]) -> QuizAnswers:
     correct, wrong = [], []
     for qid, given in answers.items():
         (correct if _is_correct(by_id[qid], given) else wrong).append(qid)
-    return QuizAnswers(quiz.chapter, tuple(correct), tuple(wrong), len(quiz.questions))
+    plain = {qid: _plain(by_id[qid], given) for qid, given in answers.items()}
+    return QuizAnswers(quiz.chapter, tuple(correct), tuple(wrong), len(quiz.questions), plain)
+
+
+def _plain(q: Question, given: Any) -> Any:
+    """An answer as JSON holds it (checked already by :func:`_check_answer`)."""
+    if q.type == "numeric":
+        return float(given)
+    if isinstance(given, list | tuple | set):
+        return sorted(int(c) for c in given)
+    return int(given)
 
 
 def _check_answer(q: Question, given: Any, name: str) -> None:

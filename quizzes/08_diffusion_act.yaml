@@ -5,18 +5,18 @@ questions:
     type: single
     question: Why do Diffusion Policy and ACT use action chunks (predicting multiple future actions at once)?
     choices:
-      - text: "A chunk commits the robot to one coherent motion for several steps: the policy decides once per chunk instead of at every step, so it cannot flip between modes or react to every fluctuation, and fewer decisions leave fewer chances for errors to compound."
-        correct: true
-        feedback: "Yes. In the chapter, Diffusion Policy decides which side to take when it samples its first chunk and then executes 8 steps of it; from a single step (H = 1) it has to decide again at every step."
-      - text: "Predicting sixteen actions with one network evaluation makes training sixteen times faster."
-        correct: false
-        feedback: "Training time is not the point; the point is what the robot does with a committed plan."
       - text: "Chunks alone solve the averaging problem, so any loss works once the policy predicts chunks."
         correct: false
         feedback: "No: MSE BC on 16-step chunks averages the left and right chunks into one that drives straight at the obstacle, and it collided in almost every episode. Chunks need a multimodal model (diffusion, or a committed decoder) to pay off."
+      - text: "A chunk commits the robot to one coherent motion for several steps: the policy decides once per chunk instead of at every step, so it cannot flip between modes or react to every fluctuation, and fewer decisions leave fewer chances for errors to compound."
+        correct: true
+        feedback: "Yes. In the chapter, Diffusion Policy decides which side to take when it samples its first chunk and then executes 8 steps of it; from a single step (H = 1) it has to decide again at every step."
       - text: "A chunk lets the policy see future observations before it acts."
         correct: false
         feedback: "A chunk is predicted from the past T_o observations only; the later actions of a chunk are executed open-loop, without looking at the new observations."
+      - text: "Predicting sixteen actions with one network evaluation makes training sixteen times faster."
+        correct: false
+        feedback: "Training time is not the point; the point is what the robot does with a committed plan."
 
   - id: mse-average
     type: numeric
@@ -38,15 +38,15 @@ questions:
     type: single
     question: "ACT is run with $z = 0$, a deterministic decoder. What decides on which side it passes the obstacle in an episode?"
     choices:
-      - text: "The start position: the decoder maps each observation to one chunk, so the side is a function of the start, and training decides which starts go left and which go right."
-        correct: true
-        feedback: "Yes. The KL term pushed the latent to carry almost nothing (posterior collapse), so the decoder became a deterministic chunk regressor; from one start it always takes the same side. How the starts split depends on where training puts the boundary between left and right: across the chapter's three training seeds ACT's rarer side took from 13 % to 35 % of the episodes, while Diffusion Policy's stayed near half on every seed."
-      - text: "z = 0 is a random draw from the prior, different in every episode."
-        correct: false
-        feedback: "z = 0 is the prior's mean, the same vector every time: at inference ACT is deterministic."
       - text: "Temporal ensembling averages a left and a right chunk into a path around the obstacle."
         correct: false
         feedback: "Averaging a left and a right chunk gives a chunk down the middle, into the obstacle: ensembling only helps when the overlapping chunks agree on the side."
+      - text: "z = 0 is a random draw from the prior, different in every episode."
+        correct: false
+        feedback: "z = 0 is the prior's mean, the same vector every time: at inference ACT is deterministic."
+      - text: "The start position: the decoder maps each observation to one chunk, so the side is a function of the start, and training decides which starts go left and which go right."
+        correct: true
+        feedback: "Yes. The KL term pushed the latent to carry almost nothing (posterior collapse), so the decoder became a deterministic chunk regressor; from one start it always takes the same side. How the starts split depends on where training puts the boundary between left and right: across the chapter's three training seeds ACT's rarer side took from 13 % to 35 % of the episodes, while Diffusion Policy's stayed near half on every seed."
       - text: "The latent z carries the side, as it was designed to."
         correct: false
         feedback: "That is the design, but the chapter measures the KL term below 1e-3 nats: the encoder's output is almost the prior whatever the chunk, so z carries no side."
@@ -77,15 +77,15 @@ questions:
     type: single
     question: "Trained with three different seeds (each with its own 100 demonstrations), MSE BC on single actions reached the goal in 92 %, 84 % and 41 % of the episodes. What makes it so fragile?"
     choices:
+      - text: "The expert's demonstrations were worse for the training seeds with low success."
+        correct: false
+        feedback: "Every demonstration of every seed reaches the goal; Diffusion Policy and ACT trained on the same demonstrations succeed."
       - text: "Its first actions are a blend of left and right, nearly straight at the obstacle; whether it clears the obstacle depends on how much that blend happens to lean to one side and how quickly its own motion amplifies the lean — details of training that the training seed decides."
         correct: true
         feedback: "Yes: the least-squares policy sits at an unstable balance point between the modes. Feedback breaks the tie in some trainings and too late in others; a multimodal model (Diffusion Policy: at least 99 % on every seed) picks a side on purpose."
       - text: "Three seeds of 100 episodes cannot tell 92 % from 41 %; the differences are noise of the evaluation."
         correct: false
         feedback: "All three use the same 100 evaluation starts; a gap of 51 points in 100 episodes is far beyond sampling noise. The trained policies differ."
-      - text: "The expert's demonstrations were worse for the training seeds with low success."
-        correct: false
-        feedback: "Every demonstration of every seed reaches the goal; Diffusion Policy and ACT trained on the same demonstrations succeed."
       - text: "It learned both modes but switches between them at random."
         correct: false
         feedback: "A least-squares regressor is deterministic and returns one action per observation, the conditional mean; it has no second mode to switch to."

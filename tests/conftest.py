@@ -32,3 +32,18 @@ def random_mdp(
 @pytest.fixture
 def small_mdp():
     return random_mdp(5, 3, seed=1)
+
+
+def quiz_key(chapter: int) -> dict:
+    """The right answer to every choice question of ``chapter``'s quiz, in the form
+    ``record_answers`` takes (read from the quiz file, so that the tests follow its order)."""
+    from ilcourse.quiz import load_quiz, quiz_path
+
+    key = {}
+    for q in load_quiz(quiz_path(chapter)).questions:
+        right = [i + 1 for i, c in enumerate(q.choices) if c.correct]
+        if q.type == "single":
+            key[q.id] = right[0]
+        elif q.type == "multiple":
+            key[q.id] = right
+    return key

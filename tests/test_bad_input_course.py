@@ -18,7 +18,7 @@ from ilcourse.cli import main
 from ilcourse.display import markdown_table
 from ilcourse.exercises import check, registry
 from ilcourse.exercises.core import CASE_TIMEOUT
-from ilcourse.grading import grade_notebook
+from ilcourse.grading import Limits, Sandbox, grade_class, grade_notebook
 from ilcourse.quiz import (
     QUIZ_DIR,
     QuizFormatError,
@@ -29,6 +29,8 @@ from ilcourse.quiz import (
     to_jupyterquiz,
 )
 from ilcourse.sims.core import Control, Simulation
+
+from .conftest import quiz_key
 
 BC = "behavioral_clone_tabular"
 
@@ -56,7 +58,7 @@ def test_check_stops_a_function_that_never_returns(fn):
     assert time.monotonic() - start < 10
     assert report.status == "failed" and report.n_cases == 5 and report.n_passed == 0
     assert all(r.detail.startswith("timed out") for r in report.results)
-    assert "timed out" in report._repr_mimebundle_()[0]["text/plain"]
+    assert "timed out" in report._repr_mimebundle_()["text/plain"]
 
 
 def test_check_times_out_outside_the_main_thread_too():
@@ -152,7 +154,7 @@ def test_check_rejects_bad_arguments(kwargs, error, match):
 )
 def test_grade_notebook_rejects_a_non_positive_time_limit(tmp_path, timeout, error, match):
     with pytest.raises(error, match=match):
-        grade_notebook(tmp_path / "01_x.ipynb", timeout=timeout)
+        grade_notebook(tmp_path / "01_x.ipynb", seed=0, timeout=timeout)
 
 
 @pytest.mark.parametrize("value", ["0", "-1"], ids=["zero", "minus-one"])
@@ -162,14 +164,62 @@ def test_cli_grade_rejects_a_non_positive_time_limit_before_grading(tmp_path, ca
     assert out == "" and err == f"error: --timeout must be a positive integer, got {value}\n"
 
 
+@pytest.mark.parametrize(
+    ("kwargs", "error", "match"),
+    [
+        ({"seed": -1}, ValueError, r"seed must be"),
+        ({"seed": 1.5}, TypeError, r"seed must be an integer, got float"),
+        ({"seed": 0, "case_timeout": 0}, ValueError, r"case_timeout must be positive"),
+        ({"seed": 0, "case_timeout": math.nan}, ValueError, r"case_timeout must be finite"),
+        ({"seed": 0, "sandbox": "bwrap"}, TypeError, r"sandbox must be a Sandbox, got str"),
+    ],
+    ids=["seed-negative", "seed-float", "case-timeout-zero", "case-timeout-nan", "sandbox-str"],
+)
+def test_grade_notebook_rejects_bad_arguments_before_running(tmp_path, kwargs, error, match):
+    with pytest.raises(error, match=match):
+        grade_notebook(tmp_path / "01_x.ipynb", **kwargs)
+
+
+@pytest.mark.parametrize(
+    ("make", "error", "match"),
+    [
+        (lambda: Sandbox("docker"), ValueError, r"isolation must be one of 'auto', 'bubblewrap'"),
+        (lambda: Limits(memory_mb=0), ValueError, r"memory_mb must be"),
+        (lambda: Limits(cpu_seconds=1.5), TypeError, r"cpu_seconds must be an integer"),
+        (lambda: grade_class([], 0, jobs=0), ValueError, r"jobs must be"),
+    ],
+    ids=["isolation", "memory-zero", "cpu-float", "jobs-zero"],
+)
+def test_the_sandbox_and_the_class_grader_reject_bad_settings(make, error, match):
+    with pytest.raises(error, match=match):
+        make()
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--seed", "-1"], "error: --seed must be"),
+        (["--jobs", "0"], "error: --jobs must be"),
+        (["--case-timeout", "0"], "error: --case-timeout must be positive"),
+        (["--memory", "0"], "error: --memory must be"),
+        (["--csv", "."], "error: --csv: . is a folder, not a file"),
+        (["--csv", "no/such/folder/g.csv"], "error: --csv: the folder no/such/folder does not"),
+    ],
+    ids=["seed", "jobs", "case-timeout", "memory", "csv-folder", "csv-missing-folder"],
+)
+def test_cli_grade_checks_its_options_before_grading(tmp_path, capsys, argv, message):
+    assert main(["grade", str(tmp_path / "01_x.ipynb"), *argv]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.startswith(message) and err.count("\n") == 1
+
+
 def test_cli_grade_exits_non_zero_for_an_ungradable_notebook_and_prints_the_rest(tmp_path, capsys):
-    """A looping solution is stopped by check()'s time limit inside the grader's kernel."""
+    """A looping solution is stopped by the grader's time limit per call, inside the kernel."""
     nb = nbformat.v4.new_notebook()
     nb.cells = [
-        nbformat.v4.new_code_cell("def looping(demos, n_states, n_actions):\n    while True: pass"),
         nbformat.v4.new_code_cell(
-            f"from ilcourse.exercises import check\ncheck({BC!r}, looping, timeout=0.2)"
-        ),
+            "def my_behavioral_clone(demos, n_states, n_actions):\n    while True: pass"
+        )
     ]
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3"}
     looping = tmp_path / "01_looping.ipynb"
@@ -177,13 +227,18 @@ def test_cli_grade_exits_non_zero_for_an_ungradable_notebook_and_prints_the_rest
     text = tmp_path / "01_text.ipynb"
     text.write_text("not a notebook")
     missing = tmp_path / "01_missing.ipynb"
-    assert main(["grade", str(looping), str(text), str(missing), "--timeout", "60"]) == 1
+    argv = ["grade", str(looping), str(text), str(missing), "--seed", "1", "--case-timeout", "0.2"]
+    assert main([*argv, "--isolation", "rlimits"]) == 1
     out, err = capsys.readouterr()
-    rows = {line.split()[0]: line for line in out.splitlines()[2:]}
-    assert set(rows) == {str(looping), str(text), str(missing)}
-    assert f"{BC}" in out.splitlines()[0] and "0/5" in rows[str(looping)]
-    assert rows[str(looping)].rstrip().endswith("-")  # graded: no problem
-    assert "unreadable notebook" in rows[str(text)] and "unreadable notebook" in rows[str(missing)]
+    lines = out.splitlines()
+    assert lines[0].startswith("# grading seed 1; isolation: resource limits only")
+    rows = {line.split()[0]: line for line in lines[3:6]}
+    assert set(rows) == {"01_looping", "01_text", "01_missing"}
+    assert f"{BC}" in lines[1] and "0/5" in rows["01_looping"]
+    problems = lines[6:]
+    assert not any(p.startswith("01_looping:") for p in problems)  # graded: no problem
+    assert any(p.startswith("01_text: unreadable notebook") for p in problems)
+    assert any(p.startswith("01_missing: unreadable notebook") for p in problems)
     assert err == "error: 2 of 3 notebook(s) not graded fully\n"
 
 
@@ -507,7 +562,9 @@ def test_recorded_answers_of_the_wrong_kind_are_errors_naming_the_question(answe
 
 
 def test_recorded_answers_of_the_right_kind_still_score():
-    rec = record_answers(1, {"reliability": np.int64(1), "neural": (1, 3), "mle-counts": 0.57})
+    key = quiz_key(1)
+    answers = {"reliability": np.int64(key["reliability"]), "neural": tuple(key["neural"])}
+    rec = record_answers(1, {**answers, "mle-counts": 0.57})
     assert rec.record() == {"chapter": 1, "answered": 3, "correct": 3, "total": 6}
 
 

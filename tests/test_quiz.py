@@ -125,3 +125,18 @@ def test_show_quiz_output_is_deterministic_and_self_contained():
     div_id = re.search(r'<div id="(\w+)"', html).group(1)
     assert script.startswith(f"var questions{div_id}=[")  # the questions are embedded, not fetched
     assert "distinguishes imitation learning" in script
+
+
+def test_no_answer_position_wins_a_quiz_by_itself():
+    """Answering the same choice number everywhere must not pass: in no chapter does a
+    constant answer get more than half of the single-choice questions right, and across the
+    course no position holds the right answer of more than 40% of them."""
+    positions = {}
+    for path in sorted(QUIZ_DIR.glob("*.yaml")):
+        singles = [q for q in load_quiz(path).questions if q.type == "single"]
+        right = [next(i for i, c in enumerate(q.choices) if c.correct) for q in singles]
+        positions[path.name] = right
+        for p in range(max(len(q.choices) for q in singles)):
+            assert right.count(p) <= len(singles) / 2, (path.name, p + 1)
+    every = [p for right in positions.values() for p in right]
+    assert max(every.count(p) for p in set(every)) <= 0.4 * len(every)

@@ -1,5 +1,5 @@
 """Autograded exercises (see :mod:`ilcourse.exercises.core`)."""
 
-from .core import MIME, Case, Exercise, Report, check, registry
+from .core import PRACTICE_SEED, Case, Exercise, Outcome, Report, check, registry, score
 
-__all__ = ["MIME", "Case", "Exercise", "Report", "check", "registry"]
+__all__ = ["PRACTICE_SEED", "Case", "Exercise", "Outcome", "Report", "check", "registry", "score"]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..data import Demonstrations, as_demonstrations
@@ -20,26 +22,60 @@ def reference(dataset, visited_states, learner_actions, expert):
     return list(zip(out.states.tolist(), out.actions.tolist(), strict=True))
 
 
-def _expert(s):
-    return (3 * s + 1) % 4  # any fixed rule; it differs from the learner's actions below
+@dataclass(frozen=True)
+class AffineExpert:
+    """The expert of a case, ``s -> (a s + b) mod n_actions``: a module-level class, so that a
+    case's keyword arguments pickle (the grader sends them to the learner's kernel)."""
+
+    a: int
+    b: int
+    n_actions: int
+
+    def __call__(self, s):
+        return (self.a * s + self.b) % self.n_actions
 
 
-def _cases() -> list[Case]:
-    rng = np.random.default_rng(7)
-    visited = rng.integers(0, 20, 30).tolist()
+def _expert(rng: np.random.Generator) -> AffineExpert:
+    n_actions = int(rng.integers(3, 7))
+    return AffineExpert(int(rng.integers(1, n_actions)), int(rng.integers(n_actions)), n_actions)
+
+
+def _pairs(rng: np.random.Generator, n: int, n_states: int, n_actions: int) -> list:
+    states, actions = rng.integers(0, n_states, n), rng.integers(0, n_actions, n)
+    return [(int(s), int(a)) for s, a in zip(states, actions, strict=True)]
+
+
+def _wrong_actions(rng: np.random.Generator, expert: AffineExpert, states: list) -> list:
+    """For each state an action that is not the expert's (what the learner did wrong)."""
+    n = expert.n_actions
+    return [int((expert(s) + rng.integers(1, n)) % n) for s in states]
+
+
+def _cases(rng: np.random.Generator) -> list[Case]:
+    n_states = int(rng.integers(10, 25))
+    one, wrong, growing, none = (_expert(rng) for _ in range(4))
+    one_visit = [int(rng.integers(n_states))]
+    wrong_visits = rng.choice(n_states, size=int(rng.integers(3, 7)), replace=False).tolist()
+    # more visits than states, so that some states repeat
+    visited = rng.integers(0, n_states, n_states + int(rng.integers(5, 15))).tolist()
     return [
         Case(
             "one visited state",
-            {"dataset": [(0, 1)], "visited_states": [5], "learner_actions": [3], "expert": _expert},
+            {
+                "dataset": _pairs(rng, int(rng.integers(1, 4)), n_states, one.n_actions),
+                "visited_states": one_visit,
+                "learner_actions": _wrong_actions(rng, one, one_visit),
+                "expert": one,
+            },
             "append (state, expert(state)) to the existing pairs",
         ),
         Case(
             "the learner's actions are not the labels",
             {
                 "dataset": [],
-                "visited_states": [1, 2, 3],
-                "learner_actions": [0, 0, 0],
-                "expert": _expert,
+                "visited_states": wrong_visits,
+                "learner_actions": _wrong_actions(rng, wrong, wrong_visits),
+                "expert": wrong,
             },
             "label each visited state with expert(state): "
             "the learner's own actions are what went wrong",
@@ -47,16 +83,21 @@ def _cases() -> list[Case]:
         Case(
             "the dataset keeps growing",
             {
-                "dataset": [(i, _expert(i)) for i in range(5)],
+                "dataset": [(i, int(growing(i))) for i in range(int(rng.integers(3, 8)))],
                 "visited_states": visited,
-                "learner_actions": [int(a) for a in rng.integers(0, 4, 30)],
-                "expert": _expert,
+                "learner_actions": rng.integers(0, growing.n_actions, len(visited)).tolist(),
+                "expert": growing,
             },
             "keep every old pair and add every visited state, repeats included, in order",
         ),
         Case(
             "no visited states",
-            {"dataset": [(2, 3)], "visited_states": [], "learner_actions": [], "expert": _expert},
+            {
+                "dataset": _pairs(rng, int(rng.integers(1, 4)), n_states, none.n_actions),
+                "visited_states": [],
+                "learner_actions": [],
+                "expert": none,
+            },
             "with nothing visited, the dataset is unchanged",
         ),
     ]
@@ -66,8 +107,10 @@ register(
     Exercise(
         name="dagger_aggregate",
         chapter=2,
+        function="my_aggregate",
         reference=reference,
         cases=_cases,
+        solutions=(aggregate,),
         compare=lambda expected, got: (
             [tuple(map(int, p)) for p in got] == [tuple(map(int, p)) for p in expected]
         ),

@@ -2,15 +2,23 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..learners.smile import smile_weights
 from .core import Case, Exercise, register
 
 
-def _cases() -> list[Case]:
+def reference(n, mixing_rate):
+    """The normalised weights of SMILe's ``n`` components, by
+    :func:`ilcourse.learners.smile.smile_weights`."""
+    return smile_weights(n, mixing_rate)
+
+
+def _cases(rng: np.random.Generator) -> list[Case]:
     return [
         Case(
             "one component",
-            {"n": 1, "mixing_rate": 0.5},
+            {"n": 1, "mixing_rate": float(rng.uniform(0.05, 1.0))},
             "a single component carries all the weight",
         ),
         Case(
@@ -25,7 +33,7 @@ def _cases() -> list[Case]:
         ),
         Case(
             "mixing_rate = 1",
-            {"n": 4, "mixing_rate": 1.0},
+            {"n": int(rng.integers(2, 9)), "mixing_rate": 1.0},
             "with mixing_rate = 1 only the first component has weight (0^0 = 1)",
         ),
     ]
@@ -35,7 +43,9 @@ register(
     Exercise(
         name="smile_weights",
         chapter=3,
-        reference=lambda n, mixing_rate: smile_weights(n, mixing_rate),
+        function="my_smile_weights",
+        reference=reference,
         cases=_cases,
+        solutions=(smile_weights,),
     )
 )

@@ -18,33 +18,51 @@ def reference(R, T, gamma, n_iters):
     ).V
 
 
-def _cases() -> list[Case]:
-    rng = np.random.default_rng(505)
-    S, A = 5, 3
+def _cases(rng: np.random.Generator) -> list[Case]:
+    S, A = 5, int(rng.integers(2, 5))
     T = rng.dirichlet(np.ones(S), size=(S, A))
-    twins = T.copy()
+    S2, A2 = int(rng.integers(3, 7)), int(rng.integers(2, 5))
+    twins = rng.dirichlet(np.ones(S2), size=(S2, A2))
     twins[:, 1] = twins[:, 0]
+    twin_R = rng.normal(size=(S2, A2))
+    twin_R[:, 1] = twin_R[:, 0]
+    big_T = rng.dirichlet(np.ones(S), size=(S, A))
     one = np.ones((1, 2, 1))
     return [
         Case(
             "one state, two actions of reward 0",
-            {"R": np.zeros((1, 2)), "T": one, "gamma": 0.5, "n_iters": 500},
+            {
+                "R": np.zeros((1, 2)),
+                "T": one,
+                "gamma": float(rng.uniform(0.3, 0.9)),
+                "n_iters": 500,
+            },
             "V = log(e^{γV} + e^{γV}) = log 2 + γV, so V = log 2 / (1 - γ)",
         ),
         Case(
             "a random 5-state model",
-            {"R": rng.normal(size=(S, A)), "T": T, "gamma": 0.9, "n_iters": 2000},
+            {
+                "R": rng.normal(size=(S, A)),
+                "T": T,
+                "gamma": float(rng.uniform(0.8, 0.95)),
+                "n_iters": 2000,
+            },
             "Q = R + γ T V (an einsum over s'), V = logsumexp(Q, axis=1); "
             "repeat until V stops changing",
         ),
         Case(
             "two identical actions",
-            {"R": np.zeros((S, A)), "T": twins, "gamma": 0.8, "n_iters": 2000},
+            {"R": twin_R, "T": twins, "gamma": float(rng.uniform(0.7, 0.9)), "n_iters": 2000},
             "identical actions each add their own exp(Q) term to the sum",
         ),
         Case(
             "large rewards",
-            {"R": 800.0 + rng.normal(size=(S, A)), "T": T, "gamma": 0.9, "n_iters": 2000},
+            {
+                "R": 800.0 + rng.normal(size=(S, A)),
+                "T": big_T,
+                "gamma": float(rng.uniform(0.8, 0.95)),
+                "n_iters": 2000,
+            },
             "exp(800) overflows: subtract each row's maximum before exponentiating "
             "(or use scipy.special.logsumexp)",
         ),
@@ -55,8 +73,10 @@ register(
     Exercise(
         name="soft_value_iteration",
         chapter=5,
+        function="my_soft_value_iteration",
         reference=reference,
         cases=_cases,
+        solutions=(soft_value_iteration,),
         compare=lambda expected, got: (
             np.shape(got) == np.shape(expected)
             and bool(np.allclose(got, expected, rtol=1e-7, atol=1e-6))

@@ -31,47 +31,64 @@ def _compare(expected, got) -> bool:
     )
 
 
-def _cases() -> list[Case]:
-    rng = np.random.default_rng(707)
+def _random_mdp(rng: np.random.Generator, T: int, deterministic: bool = False) -> dict:
+    """A random MDP of 4 to 8 states and 2 to 4 actions, costs in [0, 5), and a stochastic (or
+    one-hot) policy."""
+    S, A = int(rng.integers(4, 9)), int(rng.integers(2, 5))
+    policy = (
+        np.eye(A)[rng.integers(A, size=S)] if deterministic else rng.dirichlet(np.ones(A), size=S)
+    )
+    return {
+        "P": rng.dirichlet(np.ones(S), size=(S, A)),
+        "cost": rng.uniform(0, 5, S),
+        "p0": rng.dirichlet(np.ones(S)),
+        "policy": policy,
+        "T": T,
+    }
 
-    def random_mdp(S=6, A=3):
-        P = rng.dirichlet(np.ones(S), size=(S, A))
-        return P, rng.uniform(0, 5, S), rng.dirichlet(np.ones(S)), rng.dirichlet(np.ones(A), size=S)
 
-    P, c, p0, pi = random_mdp()
-    chain = np.zeros((3, 1, 3))  # 0 -> 1 -> 2 -> 2 ...: a dock at state 2 that costs nothing
-    chain[0, 0, 1] = chain[1, 0, 2] = chain[2, 0, 2] = 1.0
+def _dock_chain(rng: np.random.Generator) -> dict:
+    """0 -> 1 -> 2 -> 2 ...: a dock at state 2 that costs nothing, under each of 1 to 3
+    actions; the states are relabelled at random."""
+    A = int(rng.integers(1, 4))
+    chain = np.zeros((3, A, 3))
+    chain[0, :, 1] = chain[1, :, 2] = chain[2, :, 2] = 1.0
+    order = rng.permutation(3)  # state i of the chain is state order[i]
+    P = np.zeros_like(chain)
+    P[np.ix_(order, np.arange(A), order)] = chain
+    cost, p0, policy = np.zeros(3), np.zeros(3), np.zeros((3, A))
+    cost[order] = [1.0, 2.0, 0.0]
+    p0[order[0]] = 1.0
+    policy[order] = rng.dirichlet(np.ones(A), size=3)
+    return {"P": P, "cost": cost, "p0": p0, "policy": policy, "T": 5}
+
+
+def _cases(rng: np.random.Generator) -> list[Case]:
     return [
         Case(
             "one step",
-            {"P": P, "cost": c, "p0": p0, "policy": pi, "T": 1},
+            _random_mdp(rng, 1),
             "with T = 1 only the start is paid for: p0 @ cost",
         ),
         Case(
             "a chain into a free dock",
-            {
-                "P": chain,
-                "cost": np.array([1.0, 2.0, 0.0]),
-                "p0": np.array([1.0, 0.0, 0.0]),
-                "policy": np.ones((3, 1)),
-                "T": 5,
-            },
+            _dock_chain(rng),
             "the costs are paid in states s_0 .. s_{T-1}: 1 + 2 + 0 + 0 + 0 = 3",
         ),
         Case(
             "a random MDP, ten steps",
-            {"P": P, "cost": c, "p0": p0, "policy": pi, "T": 10},
+            _random_mdp(rng, 10),
             "push the state distribution forward with "
             "d_{t+1}(s') = sum_s d_t(s) sum_a pi(a|s) P(s'|s,a); add d_t @ cost for t < T",
         ),
         Case(
             "a deterministic policy",
-            {"P": P, "cost": c, "p0": p0, "policy": np.eye(3)[rng.integers(3, size=6)], "T": 7},
+            _random_mdp(rng, int(rng.integers(4, 11)), deterministic=True),
             "a one-hot policy matrix is a policy like any other",
         ),
         Case(
             "a long horizon",
-            {"P": P, "cost": c, "p0": p0, "policy": pi, "T": 200},
+            _random_mdp(rng, 200),
             "two hundred steps: keep it a loop over t, not a recursion",
         ),
     ]
@@ -79,6 +96,12 @@ def _cases() -> list[Case]:
 
 register(
     Exercise(
-        name="expected_horizon_cost", chapter=7, reference=reference, cases=_cases, compare=_compare
+        name="expected_horizon_cost",
+        chapter=7,
+        function="my_expected_horizon_cost",
+        reference=reference,
+        cases=_cases,
+        solutions=(horizon_cost,),
+        compare=_compare,
     )
 )

@@ -38,10 +38,10 @@ def _compare(expected, got) -> bool:
     )
 
 
-def _cases() -> list[Case]:
-    rng = np.random.default_rng(808)
-
-    def case(name, k, hint, K=100, eps_is_noise=False):
+def _cases(rng: np.random.Generator) -> list[Case]:
+    # The chunks keep the shape (16, 2) that the notebook states; the levels and the number of
+    # levels are drawn (K = 10 is the one schedule the name fixes).
+    def case(name, k, hint, K, eps_is_noise=False):
         x0, noise, z = (
             rng.uniform(-1, 1, (16, 2)),
             rng.normal(size=(16, 2)),
@@ -52,36 +52,44 @@ def _cases() -> list[Case]:
             name, {"x0": x0, "k": k, "noise": noise, "z": z, "eps_hat": eps_hat, "K": K}, hint
         )
 
+    def levels():
+        return int(rng.integers(50, 151))
+
+    K_middle, K_first, K_noisiest, K_perfect = levels(), levels(), levels(), levels()
     return [
         case(
             "a middle noise level",
-            50,
+            int(rng.integers(K_middle // 4, 3 * K_middle // 4 + 1)),
             "x_k = sqrt(alpha_bar_k) x0 + sqrt(1 - alpha_bar_k) noise, "
             "with alpha_bar_k = prod_{j<=k} (1 - beta_j)",
+            K_middle,
         ),
         case(
             "the first level (no noise added on the way back)",
             1,
             "at k = 1 the reverse step returns its mean: add no z",
+            K_first,
         ),
         case(
             "the noisiest level",
-            100,
+            K_noisiest,
             "alpha_bar is indexed from k = 1: alpha_bar[k - 1] in a 0-based array",
+            K_noisiest,
         ),
         case(
             "a perfect noise prediction",
-            30,
+            int(rng.integers(2, K_perfect)),
             "mean = (x_k - beta_k / sqrt(1 - alpha_bar_k) eps_hat) / sqrt(alpha_k); "
             "variance beta_k (1 - alpha_bar_{k-1}) / (1 - alpha_bar_k)",
+            K_perfect,
             eps_is_noise=True,
         ),
         case(
             "a short schedule (K = 10)",
-            7,
+            int(rng.integers(2, 10)),
             "the schedule depends on K: f(k) = cos^2(((k / K) + s) / (1 + s) pi / 2), "
             "alpha_bar_k = f(k) / f(0)",
-            K=10,
+            10,
         ),
     ]
 
@@ -90,8 +98,10 @@ register(
     Exercise(
         name="ddpm_forward_and_reverse",
         chapter=8,
+        function="my_ddpm_forward_and_reverse",
         reference=reference,
         cases=_cases,
+        solutions=(q_sample, ddpm_step),
         compare=_compare,
     )
 )

@@ -27,18 +27,29 @@ def _compare(expected, got) -> bool:
     )
 
 
-def _cases() -> list[Case]:
-    rng = np.random.default_rng(909)
+def _half(n: int) -> np.ndarray:
+    return np.full(n, 0.5)
 
-    def case(name, hint, n=40, k=6, scale=1.0, labels=None):
-        theta, delta = rng.normal(size=k), scale * rng.normal(size=(n, k))
+
+def _cases(rng: np.random.Generator) -> list[Case]:
+    def case(name, hint, scale=1.0, labels=None, min_margin=0.0):
+        n, k = int(rng.integers(20, 61)), int(rng.integers(3, 9))
+        while True:  # a large-margin case keeps drawing until some margin is in the hundreds
+            theta, delta = rng.normal(size=k), scale * rng.normal(size=(n, k))
+            if np.abs(delta @ theta).max() >= min_margin:
+                break
         y = (rng.random(n) < 0.5).astype(float) if labels is None else labels(n)
         return Case(name, {"theta": theta, "delta": delta, "labels": y}, hint)
 
+    n0, k0 = int(rng.integers(4, 13)), int(rng.integers(2, 6))
     return [
         Case(
             "zero weights",
-            {"theta": np.zeros(3), "delta": rng.normal(size=(8, 3)), "labels": np.ones(8)},
+            {
+                "theta": np.zeros(k0),
+                "delta": rng.normal(size=(n0, k0)),
+                "labels": (rng.random(n0) < 0.5).astype(float),
+            },
             "with theta = 0 every preference has probability 1/2: the loss is log 2",
         ),
         case(
@@ -54,13 +65,14 @@ def _cases() -> list[Case]:
         case(
             "soft labels (one half)",
             "labels may be probabilities: y = 1/2 is a tie",
-            labels=lambda n: np.full(n, 0.5),
+            labels=_half,
         ),
         case(
             "large margins (returns differing by hundreds)",
             "log(sigmoid(-800)) is -800, but np.log(1 / (1 + np.exp(800))) overflows: "
             "use np.logaddexp(0, -m) = -log s(m)",
             scale=300.0,
+            min_margin=800.0,
         ),
     ]
 
@@ -69,8 +81,10 @@ register(
     Exercise(
         name="bradley_terry_loss_and_grad",
         chapter=9,
+        function="my_bradley_terry_loss_and_grad",
         reference=reference,
         cases=_cases,
+        solutions=(bradley_terry_loss,),
         compare=_compare,
     )
 )

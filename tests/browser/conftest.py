@@ -35,10 +35,10 @@ def _missing(reason: str):
     if os.environ.get("CI") == "true":
         pytest.fail(
             f"{reason} (CI=true: the browser tests must run; "
-            "tools/ensure_browser.sh installs Chromium)"
+            "tools/ensure_tools.sh installs Chromium)"
         )
     pytest.skip(
-        f"{reason}; run tools/ensure_browser.sh (as root) "
+        f"{reason}; run tools/ensure_tools.sh (as root) "
         "or install chromium to run the browser tests"
     )
 

@@ -1,11 +1,11 @@
-import nbformat
 import numpy as np
 import pytest
 
-from ilcourse.exercises import MIME, check
-from ilcourse.grading import format_grades, grade_notebook
+from ilcourse.exercises import check
 from ilcourse.learners import behavioral_clone_tabular
 from ilcourse.quiz import QUIZ_MIME, record_answers
+
+from .conftest import quiz_key
 
 
 def test_reference_passes_and_stub_is_not_attempted():
@@ -35,84 +35,41 @@ def test_wrong_and_crashing_solutions_fail_case_by_case_with_hints():
     assert all(r.detail for r in failed)
     crashing = check("behavioral_clone_tabular", lambda demos, n_states, n_actions: 1 / 0)
     assert crashing.status == "failed" and "ZeroDivisionError" in crashing.results[0].detail
-    data, metadata = report._repr_mimebundle_()
-    assert metadata[MIME]["passed"] == report.n_passed and "FAIL" in data["text/plain"]
+    assert "FAIL" in report._repr_mimebundle_()["text/plain"]
     with pytest.raises(KeyError, match="no exercise named"):
         check("nope", no_smoothing)
 
 
+def test_a_function_that_changes_its_input_is_checked_against_the_untouched_case():
+    def clears_then_uniform(demos, n_states, n_actions):
+        demos.clear()  # the reference, computed afterwards, must still see the data
+        return np.full((n_states, n_actions), 1 / n_actions)
+
+    def right_then_clears(demos, n_states, n_actions):
+        result = behavioral_clone_tabular(demos, n_states, n_actions)
+        demos.clear()
+        return result
+
+    uniform = check("behavioral_clone_tabular", clears_then_uniform)
+    assert [r.passed for r in uniform.results] == [
+        r.name == "no data at all" for r in uniform.results
+    ]
+    assert check("behavioral_clone_tabular", right_then_clears).status == "passed"
+
+
 def test_recorded_quiz_answers_are_scored():
-    rec = record_answers(
-        1, {"reliability": 1, "mle-counts": 0.57, "neural": [1, 3], "smoothing": 2}
-    )
+    key = quiz_key(1)
+    wrong = key["smoothing"] % 4 + 1  # another of its four choices
+    answers = {"reliability": key["reliability"], "mle-counts": 0.57, "neural": key["neural"]}
+    rec = record_answers(1, {**answers, "smoothing": wrong})
     assert rec.record() == {"chapter": 1, "answered": 4, "correct": 3, "total": 6}
     assert rec.wrong == ("smoothing",)
-    assert QUIZ_MIME in rec._repr_mimebundle_()[1]
+    # The output carries the answers alone (the grader scores them again), never a score.
+    assert rec._repr_mimebundle_()[1] == {
+        QUIZ_MIME: {"chapter": 1, "answers": {**answers, "smoothing": wrong}}
+    }
     with pytest.raises(ValueError, match="has no question"):
         record_answers(1, {"nope": 1})
-
-
-def _notebook(tmp_path, name, cells):
-    nb = nbformat.v4.new_notebook()
-    nb.cells = [nbformat.v4.new_code_cell(src) for src in cells]
-    nb.metadata["kernelspec"] = {
-        "name": "python3",
-        "display_name": "Python 3",
-        "language": "python",
-    }
-    path = tmp_path / name / "01_behavioral_cloning.ipynb"
-    path.parent.mkdir()
-    nbformat.write(nb, path)
-    return path
-
-
-CHECK = (
-    'from ilcourse.exercises import check\ncheck("behavioral_clone_tabular", my_behavioral_clone)'
-)
-SOLUTION = (
-    "import numpy as np\ndef my_behavioral_clone(demos, n_states, n_actions):\n"
-    "    c = np.ones((n_states, n_actions))\n    for s, a in demos: c[s, a] += 1\n"
-    "    return c / c.sum(1, keepdims=True)"
-)
-
-
-def test_grader_scores_a_class_without_crashing(tmp_path):
-    good = _notebook(
-        tmp_path,
-        "ada",
-        [
-            SOLUTION,
-            CHECK,
-            'from ilcourse.quiz import record_answers\nrecord_answers(1, {"reliability": 1})',
-        ],
-    )
-    stub = _notebook(
-        tmp_path,
-        "bob",
-        [
-            "def my_behavioral_clone(demos, n_states, n_actions):\n    raise NotImplementedError",
-            CHECK,
-        ],
-    )
-    broken = _notebook(tmp_path, "cy", ["undefined_name + 1", SOLUTION, CHECK])
-    slow = _notebook(tmp_path, "dee", ["import time\ntime.sleep(60)", SOLUTION, CHECK])
-    grades = [grade_notebook(p, timeout=5) for p in (good, stub, broken, slow)]
-    assert (
-        grades[0].exercises == {"behavioral_clone_tabular": "5/5"}
-        and grades[0].quiz == "1/6"
-        and not grades[0].problem
-    )
-    assert grades[1].exercises == {"behavioral_clone_tabular": "not attempted"}
-    assert (
-        grades[2].exercises["behavioral_clone_tabular"] == "5/5"
-        and "NameError" in grades[2].problem
-    )  # later cells still ran
-    assert (
-        grades[3].exercises["behavioral_clone_tabular"].startswith("not run")
-        and "longer than 5 s" in grades[3].problem
-    )
-    table = format_grades(grades)
-    assert "ada" in table and "not attempted" in table and len(table.splitlines()) == 6
 
 
 def test_feature_expectation_exercise_accepts_a_linear_solve_and_rejects_truncation():
