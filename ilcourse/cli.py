@@ -79,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
         help="auto (default): bubblewrap when it works here, else resource limits only",
     )
     grade.add_argument(
-        "--memory", type=int, default=6144, metavar="MiB", help="memory limit per kernel"
+        "--memory", type=int, default=6144, metavar="MiB", help="address-space limit per kernel"
     )
     grade.add_argument(
         "--cpu", type=int, default=3600, metavar="S", help="CPU-time limit per kernel in seconds"

@@ -369,7 +369,18 @@ def record_answers(chapter: int, answers: dict[str, Any]) -> QuizAnswers:
         If ``answers`` has an id the quiz does not have, a choice number out of range, an
         empty list of choices or a NaN or infinite numeric answer.
     """
-    quiz = load_quiz(quiz_path(chapter))
+    return score_answers(load_quiz(quiz_path(chapter)), answers)
+
+
+def score_answers(quiz: Quiz, answers: dict[str, Any]) -> QuizAnswers:
+    """Score ``answers`` (as :func:`record_answers` takes them) against ``quiz``.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`record_answers`.
+    """
+    chapter = quiz.chapter
     if not isinstance(answers, dict):
         raise TypeError(
             f"answers must be a dict of question ids to answers, got {type(answers).__name__}"

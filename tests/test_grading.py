@@ -2,17 +2,20 @@
 submission in a sandbox; a CSV gradebook."""
 
 import csv
+import json
 import os
 import socket
 import subprocess
 import sys
 import threading
+from pathlib import Path
 
 import nbformat
 import numpy as np
 import pytest
 
-from ilcourse.exercises import registry, score
+import ilcourse
+from ilcourse.exercises import Outcome, registry, score
 from ilcourse.exercises.core import run_case
 from ilcourse.grading import (
     Limits,
@@ -25,7 +28,8 @@ from ilcourse.grading import (
     write_csv,
 )
 from ilcourse.grading.grader import grading_cases
-from ilcourse.grading.sandbox import kernel_uid
+from ilcourse.grading.harness import Unreadable, _encode_or_name, decode
+from ilcourse.grading.sandbox import _python_folders, kernel_uid
 from ilcourse.quiz import record_answers
 
 from .conftest import quiz_key
@@ -64,6 +68,11 @@ needs_bwrap = pytest.mark.skipif(
     "under CI=true these tests run and fail instead",
 )
 RLIMITS = Sandbox("rlimits")
+REPO = Path(ilcourse.__file__).resolve().parents[1]  # an editable install: the course's folder
+# All a sandboxed kernel may see at the top of its file system.
+TOP_LEVEL = {"bin", "dev", "lib", "lib64", "proc", "sbin", "tmp", "usr"} | {
+    folder.parts[1] for folder in _python_folders()
+}
 
 
 def submission(tmp_path, who, cells, name="01_behavioral_cloning.ipynb"):
@@ -154,14 +163,19 @@ def test_a_correct_submission_scores_full_marks_under_two_grading_seeds(tmp_path
 
 
 @pytest.mark.parametrize("name", sorted(registry()))
-@pytest.mark.parametrize("seed", [0, 1])
-def test_no_grading_seed_draws_the_practice_cases(name, seed):
-    """The notebook's check() runs the practice cases (seed 0): grading with --seed 0 or 1
-    must still draw other inputs."""
+def test_no_grading_seed_draws_the_practice_cases(name):
+    """The notebook's check() runs the practice cases (seed 0). Grading seeds, 0 included,
+    draw other inputs: over ten seeds, at most one case of an exercise (a small edge case
+    such as SMILe's "mixing_rate = 1" with n from 2 to 8) ever equals its practice case."""
     ex = registry()[name]
-    practice, graded = ex.draw_cases(0), grading_cases(ex, seed, 0)
-    assert [c.name for c in practice] == [c.name for c in graded]
-    assert any(_differ(p.kwargs, g.kwargs) for p, g in zip(practice, graded, strict=True))
+    practice = ex.draw_cases(0)
+    for seed in range(10):
+        graded = grading_cases(ex, seed, 0)
+        assert [c.name for c in practice] == [c.name for c in graded]
+        same = [
+            p.name for p, g in zip(practice, graded, strict=True) if not _differ(p.kwargs, g.kwargs)
+        ]
+        assert len(same) <= 1, (seed, same)
 
 
 def _differ(a: dict, b: dict) -> bool:
@@ -260,9 +274,8 @@ class Listener:
 
 @needs_bwrap
 def test_bubblewrap_contains_reading_sockets_memory_and_forks_and_grades_the_rest(tmp_path):
-    secret = tmp_path / "instructor" / "answers.txt"
-    secret.parent.mkdir()
-    secret.write_text("the instructor's secret")
+    secret = REPO / "README.md"  # outside /tmp, which the sandbox replaces with its own
+    assert secret.is_file()
     listener = Listener()
     try:
         reader = submission(tmp_path, "reader", [f"print(open({str(secret)!r}).read())", SOLUTION])
@@ -298,7 +311,7 @@ def test_bubblewrap_contains_reading_sockets_memory_and_forks_and_grades_the_res
     finally:
         listener.close()
     reader, caller, hog, forker, good = grades
-    assert "FileNotFoundError" in reader.problem
+    assert "FileNotFoundError" in reader.problem and "ilcourse" not in reader.problem
     assert caller.problem.startswith("error in cell 0: ") and listener.accepted == 0
     assert "MemoryError" in hog.problem
     assert "BlockingIOError" in forker.problem  # fork failed: the process limit
@@ -318,6 +331,10 @@ def test_the_kernel_sees_only_its_own_folder_and_runs_as_a_user_of_its_own_under
         "import os, pathlib\n"
         "assert open('data.txt').read() == 'mine'\n"
         f"assert not pathlib.Path({str(tmp_path / 'class' / 'bob')!r}).exists()\n"
+        f"assert not pathlib.Path({str(REPO / 'chapters')!r}).exists(), 'the course'\n"
+        f"assert pathlib.Path({str(REPO / 'ilcourse')!r}).is_dir(), 'the package'\n"
+        "assert not pathlib.Path('/etc/passwd').exists(), '/etc'\n"
+        f"assert set(os.listdir('/')) <= set({sorted(TOP_LEVEL)!r}), os.listdir('/')\n"
         "assert [p.name for p in pathlib.Path('.').glob('*.ipynb')] == "
         "['01_behavioral_cloning.ipynb'], 'other notebooks'\n"
         f"assert os.getuid() == {kernel_uid() if os.geteuid() == 0 else os.getuid()}"
@@ -332,10 +349,53 @@ def test_the_kernel_sees_only_its_own_folder_and_runs_as_a_user_of_its_own_under
 
 def test_resource_limits_apply_without_bubblewrap_too(tmp_path):
     hog = submission(tmp_path, "hog", ["block = bytearray(4 * 2**30)", SOLUTION])
-    sandbox = Sandbox("rlimits", Limits(memory_mb=2048))
+    writer = submission(tmp_path, "writer", ["open('big', 'wb').write(bytes(2 * 2**20))", SOLUTION])
+    sandbox = Sandbox("rlimits", Limits(memory_mb=2048, file_mb=1))
     assert sandbox.describe().startswith("resource limits only")
-    grade = grade_notebook(hog, 0, sandbox=sandbox)
-    assert "MemoryError" in grade.problem and grade.points == FULL
+    hog, writer = grade_class([hog, writer], 0, sandbox=sandbox)
+    assert "MemoryError" in hog.problem and hog.points == FULL
+    assert "File too large" in writer.problem and writer.points == FULL
+
+
+@pytest.mark.parametrize(
+    "value",
+    [
+        np.arange(6.0).reshape(2, 3),
+        np.int64(3),
+        (1.5, np.array([np.nan, np.inf])),
+        {"loss": 0.5, "grad": np.ones(2, dtype=np.float32)},
+        [True, None, "x"],
+    ],
+    ids=["array", "numpy-int", "tuple-non-finite", "dict", "list"],
+)
+def test_results_travel_back_as_json_unchanged(value):
+    data = json.loads(json.dumps(_encode_or_name(value), allow_nan=False))  # plain JSON
+    back = decode(data)
+    assert type(back) is type(value) or isinstance(value, np.generic | np.ndarray)
+    assert repr(_plain(back)) == repr(_plain(value))
+
+
+def _plain(value):
+    if isinstance(value, np.ndarray | np.generic):
+        return (value.dtype.str, np.asarray(value).tolist())
+    if isinstance(value, tuple | list):
+        return type(value)(_plain(v) for v in value)
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    return value
+
+
+@pytest.mark.parametrize(
+    "value",
+    [object(), np.array(["a"]), 1j, {1: 2}],
+    ids=["object", "str-array", "complex", "int-keys"],
+)
+def test_results_the_grader_cannot_read_fail_their_case(value):
+    back = decode(json.loads(json.dumps(_encode_or_name(value))))
+    assert isinstance(back, Unreadable)
+    ex = registry()[BC]
+    case = ex.draw_cases(0)[0]
+    assert not score(ex, [case], [Outcome("returned", back)]).results[0].passed
 
 
 def test_a_kernel_that_dies_is_reported_and_the_next_submission_is_graded(tmp_path):

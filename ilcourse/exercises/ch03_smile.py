@@ -22,13 +22,14 @@ def _cases(rng: np.random.Generator) -> list[Case]:
             "a single component carries all the weight",
         ),
         Case(
-            "two components, mixing_rate = 0.5",
-            {"n": 2, "mixing_rate": 0.5},
-            "w_i is proportional to (1 - mixing_rate)^(i - 1): here 1 and 0.5, normalised",
+            "two components",
+            {"n": 2, "mixing_rate": float(rng.uniform(0.1, 0.9))},
+            "w_i is proportional to (1 - mixing_rate)^(i - 1): here 1 and 1 - mixing_rate, "
+            "normalised",
         ),
         Case(
-            "ten components, mixing_rate = 0.3",
-            {"n": 10, "mixing_rate": 0.3},
+            "ten components",
+            {"n": 10, "mixing_rate": float(rng.uniform(0.1, 0.6))},
             "the first component weighs most; divide by the sum so the weights add to 1",
         ),
         Case(

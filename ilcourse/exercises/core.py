@@ -33,7 +33,7 @@ import numpy as np
 from .._validation import check_callable, check_int, check_real
 from ..registry import Registry
 
-# The seed of the practice cases that a notebook's check() runs (graded cases use others).
+# The random seed of the practice cases that a notebook's check() runs (grading uses others).
 PRACTICE_SEED = 0
 
 # Time limit of one case, in seconds. Every reference solution runs a case in under 25 ms and

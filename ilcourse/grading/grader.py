@@ -25,7 +25,7 @@ import numpy as np
 from .._validation import check_instance, check_int, check_real
 from ..exercises import Outcome, Report, registry, score
 from ..exercises.core import CASE_TIMEOUT, Case, Exercise
-from ..quiz import QUIZ_MIME, load_quiz, quiz_path, record_answers
+from ..quiz import QUIZ_MIME, Quiz, load_quiz, quiz_path, score_answers
 from . import harness
 from .sandbox import Sandbox
 
@@ -119,6 +119,7 @@ def grade_notebook(
     chapter = int(path.name[:2]) if path.name[:2].isdigit() else None
     grade = Grade(str(path), chapter)
     exercises = [ex for ex in registry().values() if ex.chapter == chapter]
+    quiz = _quiz(chapter)  # read before the submission runs (it could change the file)
     try:
         nb = _read(path)
         root = sandbox.prepare(path)
@@ -131,7 +132,7 @@ def grade_notebook(
             asyncio.run(_run(nb, root, sandbox, exercises, seed, limits, grade))
         finally:
             shutil.rmtree(root, ignore_errors=True)
-        _score_quiz(nb, grade)
+        _score_quiz(nb, quiz, grade)
     for i, ex in enumerate(exercises):
         if ex.name not in grade.exercises:
             possible = sum(c.points for c in grading_cases(ex, seed, i))
@@ -255,8 +256,9 @@ async def _grade_exercise(
 
 def grading_cases(ex: Exercise, seed: int, index: int) -> list[Case]:
     """The cases of ``ex``, the ``index``-th exercise of its chapter, for grading seed
-    ``seed``: drawn from ``SeedSequence(seed, spawn_key=(index,))``, a stream that no
-    practice seed of :func:`ilcourse.exercises.check` reproduces (``--seed 0`` included)."""
+    ``seed``: drawn from ``SeedSequence(seed, spawn_key=(index,))``, a stream of its own, not
+    that of the practice cases of :func:`ilcourse.exercises.check` (``--seed 0`` included;
+    a small edge case can still repeat a practice input by chance)."""
     return ex.cases(np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,))))
 
 
@@ -286,15 +288,15 @@ def _read_outcomes(path: Path) -> list[Outcome] | str | None:
         return None
 
 
-def _score_quiz(nb, grade: Grade) -> None:
-    """Score the last recorded answers again, from the answers alone."""
+def _score_quiz(nb, quiz: Quiz | None, grade: Grade) -> None:
+    """Score the last recorded answers again, from the answers alone, against ``quiz``."""
     recorded = [
         out["metadata"][QUIZ_MIME]
         for cell in nb.cells
         for out in cell.get("outputs", [])
         if QUIZ_MIME in out.get("metadata", {})
     ]
-    if grade.chapter is None or not recorded:
+    if quiz is None or not recorded:
         return
     rec = recorded[-1]
     try:
@@ -302,17 +304,23 @@ def _score_quiz(nb, grade: Grade) -> None:
             raise ValueError(f"answers recorded for chapter {rec.get('chapter')}")
         if not isinstance(rec.get("answers"), dict):
             raise ValueError("the record holds no answers")
-        scored = record_answers(grade.chapter, rec["answers"])
+        scored = score_answers(quiz, rec["answers"])
     except (TypeError, ValueError, KeyError, AttributeError) as err:
         grade.problems.append(f"quiz answers not readable ({err})")
         return
     grade.quiz_correct, grade.quiz_total = len(scored.correct), scored.total
 
 
-def _quiz_size(chapter: int | None) -> int:
+def _quiz(chapter: int | None) -> Quiz | None:
+    """The quiz of ``chapter``, or None if it has none."""
     if chapter is None:
-        return 0
+        return None
     try:
-        return len(load_quiz(quiz_path(chapter)).questions)
+        return load_quiz(quiz_path(chapter))
     except FileNotFoundError:
-        return 0
+        return None
+
+
+def _quiz_size(chapter: int | None) -> int:
+    quiz = _quiz(chapter)
+    return 0 if quiz is None else len(quiz.questions)

@@ -65,7 +65,7 @@ def run_exercise(
         outcomes.append(
             {
                 "kind": outcome.kind,
-                "value": encode(outcome.value),
+                "value": _encode_or_name(outcome.value),
                 "error": outcome.error[:2000],
                 "used_reference": hit[0],
             }
@@ -83,19 +83,30 @@ def _write(path: str, data: dict) -> None:
         json.dump(data, f, allow_nan=True)
 
 
+def _encode_or_name(value: Any) -> Any:
+    """:func:`encode`, or ``{"__unreadable__": type}`` for a value it cannot take apart."""
+    try:
+        return encode(value)
+    except Exception:  # a learner's result may be anything at all
+        return {"__unreadable__": type(value).__name__}
+
+
 def encode(value: Any) -> Any:
-    """``value`` as JSON data: None, booleans, integers, finite floats and strings as
-    themselves, lists item by item; non-finite floats as ``{"__float__": "nan"}`` (and the
-    like); numpy arrays and scalars and torch tensors as ``{"__array__": nested lists,
-    "dtype": ..., "shape": ...}``; tuples as ``{"__tuple__": [...]}``; string-keyed dicts as
-    ``{"__dict__": {...}}``; anything else as ``{"__unreadable__": type}`` (the case then
-    fails)."""
+    """``value`` as JSON data: None, booleans, integers, finite floats (``np.float64``
+    included, a float) and strings as themselves, lists item by item; non-finite floats as
+    ``{"__float__": "nan"}`` (and the like); numpy arrays and the other numpy scalars, and
+    torch tensors, as ``{"__array__": nested lists, "dtype": ..., "shape": ...}`` when their
+    dtype is boolean, integer or real; tuples as ``{"__tuple__": [...]}``; string-keyed dicts
+    as ``{"__dict__": {...}}``; anything else (complex or string arrays included) as
+    ``{"__unreadable__": type}``, and the case fails."""
     if value is None or isinstance(value, bool | int | str):
         return value
     if isinstance(value, float):
-        return value if math.isfinite(value) else {"__float__": repr(value)}
-    if type(value).__module__ == "torch" and hasattr(value, "detach"):
-        value = value.detach().cpu().numpy()
+        return float(value) if math.isfinite(value) else {"__float__": repr(value)}
+    torch = sys.modules.get("torch")
+    if torch is not None and isinstance(value, torch.Tensor):
+        value = value.detach().cpu()  # (float64 keeps every digit; bfloat16 has no numpy twin)
+        value = (value.double() if value.is_floating_point() else value).numpy()
     if hasattr(value, "__array__") and hasattr(value, "dtype") and hasattr(value, "tolist"):
         if value.dtype.kind not in "biuf":
             return {"__unreadable__": f"array of dtype {value.dtype}"}

@@ -37,7 +37,9 @@ from jupyter_client.manager import AsyncKernelManager
 
 from .._validation import check_choice, check_int
 
-KERNEL_UID_BASE = 100_000  # a root grader runs the kernel as user KERNEL_UID_BASE + its pid
+# A root grader runs the kernel as user KERNEL_UID_BASE + its pid: far above the ids of
+# accounts and of the subordinate ranges (/etc/subuid) that rootless containers use.
+KERNEL_UID_BASE = 1_500_000_000
 ISOLATIONS = ("auto", "bubblewrap", "rlimits")
 # What a copy of a submission's folder leaves out: other notebooks (a class's submissions
 # may share a folder) and tool folders.
@@ -85,7 +87,7 @@ class Limits:
 
     def describe(self) -> str:
         return (
-            f"memory {self.memory_mb} MiB, CPU {self.cpu_seconds} s, "
+            f"address space {self.memory_mb} MiB, CPU {self.cpu_seconds} s, "
             f"{self.processes} processes, files {self.file_mb} MiB"
         )
 
@@ -144,7 +146,8 @@ class Sandbox:
                 "installation and the course package visible)"
             )
         else:
-            how = "resource limits only (bubblewrap not available: files and network visible)"
+            how = "resource limits only (no bubblewrap: your files and the network are open"
+            how += ", and the submissions run as root)" if self.as_root else ")"
         return f"{how}; limits: {self.limits.describe()}"
 
     def prepare(self, notebook: Path) -> Path:
@@ -152,7 +155,11 @@ class Sandbox:
         notebooks), writable by the kernel's user; the caller removes it."""
         root = Path(tempfile.mkdtemp(prefix="ilcourse-grade-"))
         work = root / "submission"
-        _copy_folder(notebook.parent, work, keep=notebook.name)
+        try:
+            _copy_folder(notebook.parent, work, keep=notebook.name)
+        except BaseException:
+            shutil.rmtree(root, ignore_errors=True)
+            raise
         (root / "run").mkdir()
         if self.isolation == "bubblewrap" and self.as_root:
             for path in [root / "run", *work.rglob("*"), work]:
