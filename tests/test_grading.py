@@ -1,6 +1,7 @@
 """The instructor's grader: scores computed by the grader, never read from the notebook; each
 submission in a sandbox; a CSV gradebook."""
 
+import asyncio
 import csv
 import json
 import os
@@ -396,6 +397,17 @@ def test_results_the_grader_cannot_read_fail_their_case(value):
     ex = registry()[BC]
     case = ex.draw_cases(0)[0]
     assert not score(ex, [case], [Outcome("returned", back)]).results[0].passed
+
+
+def test_grading_works_under_a_running_event_loop(tmp_path):
+    """As inside Playwright's sync API or a notebook, where asyncio.run() would refuse."""
+    good = submission(tmp_path, "ada", [SOLUTION])
+
+    async def grade_inside_a_loop():
+        return grade_notebook(good, 1, sandbox=RLIMITS)
+
+    grade = asyncio.run(grade_inside_a_loop())
+    assert not grade.problem and grade.points == FULL
 
 
 def test_a_kernel_that_dies_is_reported_and_the_next_submission_is_graded(tmp_path):

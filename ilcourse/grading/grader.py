@@ -12,7 +12,6 @@ notebook displays about its own score counts.
 
 from __future__ import annotations
 
-import asyncio
 import inspect
 import json
 import pickle
@@ -21,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from jupyter_core.utils import run_sync
 
 from .._validation import check_instance, check_int, check_real
 from ..exercises import Outcome, Report, registry, score
@@ -129,7 +129,9 @@ def grade_notebook(
     if nb is not None:
         try:
             limits = (timeout, case_timeout)
-            asyncio.run(_run(nb, root, sandbox, exercises, seed, limits, grade))
+            # jupyter_core's runner, which also works under a running event loop (e.g.
+            # inside Playwright's or Jupyter's own): it then runs in a thread of its own.
+            run_sync(_run)(nb, root, sandbox, exercises, seed, limits, grade)
         finally:
             shutil.rmtree(root, ignore_errors=True)
         _score_quiz(nb, quiz, grade)
