@@ -400,13 +400,19 @@ def test_results_the_grader_cannot_read_fail_their_case(value):
 
 
 def test_grading_works_under_a_running_event_loop(tmp_path):
-    """As inside Playwright's sync API or a notebook, where asyncio.run() would refuse."""
+    """As inside Playwright's sync API or a notebook, where asyncio.run() would refuse. (In a
+    thread of its own: this thread may run such a loop already, the browser tests' one.)"""
     good = submission(tmp_path, "ada", [SOLUTION])
+    grades = []
 
     async def grade_inside_a_loop():
-        return grade_notebook(good, 1, sandbox=RLIMITS)
+        asyncio.get_running_loop()  # (raises if there is none)
+        grades.append(grade_notebook(good, 1, sandbox=RLIMITS))
 
-    grade = asyncio.run(grade_inside_a_loop())
+    worker = threading.Thread(target=asyncio.run, args=(grade_inside_a_loop(),))
+    worker.start()
+    worker.join()
+    (grade,) = grades
     assert not grade.problem and grade.points == FULL
 
 
