@@ -1,6 +1,7 @@
 # The course's commands. Every target creates .venv and installs the locked environment
 # (requirements.txt) plus ilcourse (editable) the first time, then reuses it.
 #   make book       build the HTML book from the notebooks' stored outputs
+#   make pdf        the whole book as one PDF (_build/pdf/ilcourse.pdf), then make book to link it
 #   make test       lint, unit tests, strict nbval over every chapter, strict book build
 #   make notebooks  re-execute every chapter in place (outputs and widget state stored)
 #   make lab        open JupyterLab on the course with the course's kernel
@@ -16,7 +17,7 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
 NOTEBOOKS := $(wildcard chapters/*.ipynb)
 
-.PHONY: book test notebooks lab bench lock clean
+.PHONY: book pdf test notebooks lab bench lock clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -29,6 +30,14 @@ book: $(STAMP)
 	tools/fetch_assets.sh
 	$(BIN)/jupyter-book build . --quiet
 	@echo "Book: $(CURDIR)/_build/html/index.html"
+
+# The single-page build printed by the system's headless Chromium (tools/build_pdf.py), then
+# the HTML book, which copies the PDF and links it from its landing page (_ext/pdf_book.py).
+pdf: $(STAMP)
+	tools/fetch_assets.sh
+	$(BIN)/jupyter-book build . --builder singlehtml --quiet
+	$(BIN)/python -m tools.build_pdf _build/singlehtml _build/pdf/ilcourse.pdf
+	$(MAKE) book
 
 test: $(STAMP)
 	$(BIN)/ruff check .

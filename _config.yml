@@ -39,6 +39,7 @@ html:
 sphinx:
   local_extensions:
     offline_book: _ext
+    pdf_book: _ext
   config:
     # No ipywidgets JavaScript from a CDN: the book shows each simulation's static HTML.
     nb_ipywidgets_js: {}

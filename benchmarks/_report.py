@@ -2,7 +2,9 @@
 
 The book's appendix, "How fast it runs", includes the Markdown files, so every number it shows
 was measured by ``make bench`` and carries its setting: the date, the processor and its
-cores, the load on the machine when the benchmark started, and the library versions.
+cores, the load on the machine when the benchmark started, and the library versions. While a
+benchmark measures, :func:`cases` shows its progress on stderr (when it is a terminal), one
+tick per measured case.
 """
 
 from __future__ import annotations
@@ -10,13 +12,22 @@ from __future__ import annotations
 import datetime
 import os
 import platform
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from importlib import metadata
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
+
+from ilcourse.progress import on_a_terminal, track
 
 RESULTS = Path(__file__).resolve().parent / "results"
 Column = tuple[str, Callable[[Any], str]]  # title, formatter
+T = TypeVar("T")
+
+
+def cases(name: str, items: Iterable[T], total: int | None = None) -> Iterable[T]:
+    """``items`` (the cases benchmark ``name`` measures, in order), behind a progress bar that
+    ticks once per case when stderr is a terminal; the table on stdout is unchanged."""
+    return track(items, desc=name, total=total, unit="case", progress=on_a_terminal())
 
 
 def _processor() -> str:

@@ -16,7 +16,7 @@ import numpy as np
 from ilcourse.learners import behavioral_clone_tabular
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _report import report  # noqa: E402
+from _report import cases, report  # noqa: E402
 
 N_PAIRS, N_STATES, N_ACTIONS = 1_000_000, 1_000, 4
 
@@ -45,13 +45,14 @@ def main() -> None:
         behavioral_clone_tabular((states, actions), N_STATES, N_ACTIONS),
         python_loop(states, actions, N_STATES, N_ACTIONS),
     )
-    vectorised = best_of(
-        lambda: behavioral_clone_tabular((states, actions), N_STATES, N_ACTIONS), 5
-    )
-    loop = best_of(lambda: python_loop(states, actions, N_STATES, N_ACTIONS), 1)
+    ours = lambda: behavioral_clone_tabular((states, actions), N_STATES, N_ACTIONS)  # noqa: E731
+    loop = lambda: python_loop(states, actions, N_STATES, N_ACTIONS)  # noqa: E731
+    timed = (("ilcourse (np.bincount)", ours, 5), ("Python loop", loop, 1))  # name, fn, repeats
+    seconds = {name: best_of(fn, repeats) for name, fn, repeats in cases("bc_tabular", timed)}
+    vectorised = seconds["ilcourse (np.bincount)"]
     rows = [
         {"implementation": name, "seconds": t, "rate": N_PAIRS / t, "relative": t / vectorised}
-        for name, t in (("ilcourse (np.bincount)", vectorised), ("Python loop", loop))
+        for name, t in seconds.items()
     ]
     report(
         "bc_tabular",

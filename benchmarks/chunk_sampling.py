@@ -20,6 +20,7 @@ from ilcourse.experts.obstacle import obstacle_demonstrations
 from ilcourse.learners.act import fit_act
 from ilcourse.learners.action_chunks import fit_chunk_regressor
 from ilcourse.learners.diffusion_policy import fit_diffusion_policy
+from ilcourse.progress import on_a_terminal
 from ilcourse.tasks import obstacle as task
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -47,7 +48,9 @@ def main() -> int:
         "MSE BC, 16-step chunks": (lambda: mse_chunks.predict(window, rng), 1),
         "MSE BC, single actions": (lambda: mse.predict(window, rng), 1),
     }
-    timing = task.time_per_chunk({name: f for name, (f, _) in samplers.items()})
+    timing = task.time_per_chunk(
+        {name: f for name, (f, _) in samplers.items()}, progress=on_a_terminal()
+    )
     rows = [
         {
             "learner": name,

@@ -28,7 +28,7 @@ from ilcourse.experts.classic_control import expert_demonstrations
 from ilcourse.learners.gail import gail
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _report import report  # noqa: E402
+from _report import cases, report  # noqa: E402
 from irl_passes import imitation_python  # noqa: E402  (the shared environment builder)
 
 BAR, BUDGET, EVERY, SEEDS = 475.0, 400_000, 4, (0, 1, 2)
@@ -102,7 +102,7 @@ def main() -> int:
     python = imitation_python()
     demo = expert_demonstrations("CartPole-v1", 1, seed=100)[0]
     rows = []
-    for seed in SEEDS:
+    for seed in cases("gail_cartpole", SEEDS):
         ours = ilcourse_run(demo, seed)
         control = ilcourse_run(demo, seed, frozen=True)
         theirs = (

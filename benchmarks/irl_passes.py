@@ -27,7 +27,7 @@ import numpy as np
 from ilcourse import GridWorld, soft_value_iteration, state_distributions
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _report import report  # noqa: E402
+from _report import cases, report  # noqa: E402
 
 H = 100
 SIZES = (16, 32, 48, 64, 100)
@@ -87,7 +87,7 @@ def naive_pass(
 def main() -> int:
     python = imitation_python()
     rows, ok = [], True
-    for n in SIZES:
+    for n in cases("irl_passes", SIZES):
         world = GridWorld(np.zeros((n, n)), slip=0.3)
         R = np.random.default_rng(n).normal(size=n * n)
         ours, V, D = min((ilcourse_pass(world, R) for _ in range(3)), key=lambda r: r[0])

@@ -17,7 +17,7 @@ import nbformat
 from nbclient import NotebookClient
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _report import report  # noqa: E402
+from _report import cases, report  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 CHAPTER_LIMIT_S = 120.0
@@ -36,7 +36,9 @@ def time_notebook(path: Path) -> float:
 
 def main(argv: list[str]) -> int:
     paths = [Path(p) for p in argv] or sorted((ROOT / "chapters").glob("*.ipynb"))
-    rows = [{"notebook": p.stem, "seconds": time_notebook(p)} for p in paths]
+    rows = [
+        {"notebook": p.stem, "seconds": time_notebook(p)} for p in cases("notebook_times", paths)
+    ]
     total = sum(row["seconds"] for row in rows)
     rows.append({"notebook": "whole book", "seconds": total})
     report(

@@ -25,7 +25,7 @@ from ilcourse.sims.query_curves import QUERY_CURVES
 from ilcourse.sims.smile_mixing import SMILE_MIXING
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _report import report  # noqa: E402
+from _report import cases, report  # noqa: E402
 
 # The denoising simulation's first frame trains chapter 8's run.
 SIMULATIONS = (
@@ -52,7 +52,7 @@ def latencies(sim) -> list[float]:
 
 def main() -> int:
     rows = []
-    for sim in SIMULATIONS:
+    for sim in cases("sim_latency", SIMULATIONS):
         sim.clear_cache()
         cold = latencies(sim)
         sim.static_html()  # what show() does: every frame rendered once

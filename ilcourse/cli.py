@@ -12,6 +12,10 @@
     quiz answers, print a score table and optionally write a CSV gradebook (see
     :mod:`ilcourse.grading`); the exit code is 1 when a notebook could not be graded fully.
 
+Both show a progress bar on stderr when it is a terminal (:mod:`ilcourse.progress`: one tick
+per run of a sweep, per graded notebook); ``--progress`` shows it anyway and ``--no-progress``
+never. What they print on stdout and the files they write are the same either way.
+
 The arguments are checked before any work starts; an error is one line on stderr and a
 non-zero exit code (2, as for argparse's own usage errors).
 """
@@ -28,6 +32,7 @@ from typing import Any
 
 from . import experiments
 from ._validation import check_int, check_real
+from .progress import on_a_terminal
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -53,6 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="also store the results in ilcourse/experiments/results/NAME.json",
     )
+    _add_progress(rep)
     grade = commands.add_parser(
         "grade", help="execute learners' notebooks and print their exercise and quiz scores"
     )
@@ -84,10 +90,25 @@ def main(argv: list[str] | None = None) -> int:
     grade.add_argument(
         "--cpu", type=int, default=3600, metavar="S", help="CPU-time limit per kernel in seconds"
     )
+    _add_progress(grade)
     args = parser.parse_args(argv)
     if args.command == "grade":
         return _grade(args)
     return _reproduce(args, parser)
+
+
+def _add_progress(command: argparse.ArgumentParser) -> None:
+    command.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        help="show a progress bar on stderr, one tick per run or notebook "
+        "(default: when stderr is a terminal)",
+    )
+
+
+def _progress(args: argparse.Namespace) -> bool:
+    """Whether the command shows progress: as asked, else when stderr is a terminal."""
+    return on_a_terminal() if args.progress is None else args.progress
 
 
 def _grade(args: argparse.Namespace) -> int:
@@ -108,7 +129,13 @@ def _grade(args: argparse.Namespace) -> int:
     seed = args.seed if args.seed is not None else secrets.randbelow(2**31)
     print(f"# grading seed {seed}; isolation: {sandbox.describe()}")
     grades = grade_class(
-        args.notebooks, seed, args.timeout, sandbox, args.jobs, case_timeout=args.case_timeout
+        args.notebooks,
+        seed,
+        args.timeout,
+        sandbox,
+        args.jobs,
+        case_timeout=args.case_timeout,
+        progress=_progress(args),
     )
     print(format_grades(grades))
     if args.csv:
@@ -136,9 +163,11 @@ def _reproduce(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int
     options = {} if args.jobs is None else {"jobs": args.jobs}
     if options and "jobs" not in registry[args.name].options:
         return _error(f"experiment {args.name!r} is a single run and takes no --jobs")
+    if _progress(args) and "progress" in registry[args.name].options:
+        options["progress"] = True
     try:  # everything is checked before the experiment runs, so that no result is lost
         check_int(args.seed, "--seed", minimum=0)
-        if options and args.jobs == 0:  # joblib's n_jobs: -1 is every core, 0 means nothing
+        if args.jobs == 0:  # joblib's n_jobs: -1 is every core, 0 means nothing
             raise ValueError("--jobs must not be 0 (joblib: 1 or more jobs, or -1 for all cores)")
         if args.json:
             _check_writable(Path(args.json), "--json")

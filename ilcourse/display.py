@@ -13,6 +13,12 @@ from typing import Any
 
 from ._validation import check_int
 
+# The colours of the course's feedback texts (quiz answers, exercise checks): the Okabe–Ito
+# green and vermillion of ilcourse.plotting, and a grey, darkened until each keeps WCAG AA's
+# contrast of 4.5:1 both on white and as the background of white text, and on the light card
+# (#ced6dd) that the book's dark theme puts outputs on.
+FEEDBACK_COLORS = {"right": "#00674b", "wrong": "#983f00", "neutral": "#4a4a4a"}
+
 
 def show_source(obj: Any):
     """The source code of ``obj`` (function, class or module) as a highlighted Markdown code

@@ -35,17 +35,34 @@ and math, never HTML: whatever a browser would read as markup is escaped first.
 
 from __future__ import annotations
 
+import html
 import math
 import random
 import re
 import sys
 from dataclasses import dataclass, field
+from importlib.util import find_spec
 from pathlib import Path
 from typing import Any
 
 from ._validation import check_int, check_real
+from .display import FEEDBACK_COLORS
 
-QUIZ_DIR = Path(__file__).resolve().parent.parent / "quizzes"
+
+def _quiz_dir() -> Path:
+    """The folder of the quiz files: the data package ``ilcourse._quizzes``, which the build
+    maps to the top-level ``quizzes/`` folder (pyproject.toml); a wheel holds the files, an
+    editable install points at the checkout's folder."""
+    spec = find_spec(f"{__package__}._quizzes")
+    if spec is None or not spec.submodule_search_locations:
+        raise ImportError(
+            "the quiz files (package ilcourse._quizzes) are not installed: reinstall the "
+            "package (in a checkout: pip install -e .)"
+        )
+    return Path(next(iter(spec.submodule_search_locations))).resolve()
+
+
+QUIZ_DIR = _quiz_dir()
 TYPES = ("single", "multiple", "numeric")
 
 
@@ -291,6 +308,7 @@ def show_quiz(chapter: int) -> None:
     name from a generator seeded by the chapter, so the stored output is the same on every
     run (strict nbval can compare it), and restore the global state afterwards.
     """
+    from IPython.display import HTML, display
     from jupyterquiz import display_quiz
 
     quiz = load_quiz(quiz_path(chapter))
@@ -300,16 +318,97 @@ def show_quiz(chapter: int) -> None:
         display_quiz(to_jupyterquiz(quiz), shuffle_answers=False, colors=QUIZ_COLORS)
     finally:
         random.setstate(state)
+    display(HTML(QUIZ_ACCESSIBILITY + to_print_html(quiz)))
 
 
-# Colours of the quiz boxes: the course palette (Okabe–Ito, see ilcourse.plotting) on white text.
+# On screen the print version is not displayed (so neither seen nor read by a screen reader);
+# in print it replaces jupyterquiz's widgets, which need JavaScript and a click to say anything.
+PRINT_STYLE = (
+    "<style>.ilcourse-quiz-print{display:none}"
+    "@media print{div[data-shufflequestions]{display:none !important}"
+    ".ilcourse-quiz-print{display:block}}</style>"
+)
+
+
+def to_print_html(quiz: Quiz) -> str:
+    """The quiz for paper, as HTML shown only in print: every question with its numbered
+    choices, then an "Answers" list with the right choices (or number) and the explanation.
+
+    The texts are escaped as HTML; ``$...$`` math becomes ``\\(...\\)``, the delimiters the
+    book's MathJax and JupyterLab's typeset (as jupyterquiz does with its own texts), and the
+    class ``mathjax_process`` has the book's MathJax typeset it inside a notebook's page.
+    """
+    questions = "".join(f"<li>{_print_question(q)}</li>" for q in quiz.questions)
+    answers = "".join(f"<li>{_print_answer(q)}</li>" for q in quiz.questions)
+    return (
+        f'{PRINT_STYLE}<div class="ilcourse-quiz-print mathjax_process">'
+        f'<p class="ilcourse-quiz-title"><strong>Quiz {quiz.chapter}: '
+        f"{_print_text(quiz.title)}</strong></p><ol>{questions}</ol>"
+        f'<div class="ilcourse-quiz-answers"><p><strong>Answers to quiz {quiz.chapter}'
+        f"</strong></p><ol>{answers}</ol></div></div>"
+    )
+
+
+def _print_question(q: Question) -> str:
+    head = f"<p>[{_print_text(q.id)}] {_print_text(q.question)}</p>"
+    if q.type == "numeric":
+        return head
+    choices = "".join(f"<li>{_print_text(c.text)}</li>" for c in q.choices)
+    return f"{head}<ol>{choices}</ol>"
+
+
+def _print_answer(q: Question) -> str:
+    if q.type == "numeric":
+        band = f" (± {q.tolerance:g})" if q.tolerance else ""
+        answer = f"{q.answer:g}{band}"
+    else:
+        answer = "; ".join(
+            f"{number}. {_print_text(c.text)}"
+            for number, c in enumerate(q.choices, start=1)
+            if c.correct
+        )
+    explanation = f" {_print_text(q.explanation)}" if q.explanation else ""
+    return f"<p>[{_print_text(q.id)}] <strong>{answer}</strong>{explanation}</p>"
+
+
+_DOLLAR_MATH = re.compile(r"(?<!\\)\$\$(.+?)(?<!\\)\$\$|(?<!\\)\$(.+?)(?<!\\)\$", re.DOTALL)
+
+
+def _print_text(text: str) -> str:
+    """``text`` escaped as HTML, its ``$$...$$`` and ``$...$`` math delimited as ``\\[...\\]``
+    and ``\\(...\\)``."""
+
+    def delimit(m: re.Match) -> str:
+        return rf"\[{m.group(1)}\]" if m.group(1) is not None else rf"\({m.group(2)}\)"
+
+    return html.escape(_DOLLAR_MATH.sub(delimit, text), quote=False)
+
+
+# Colours of the quiz boxes: the course palette (Okabe–Ito, see ilcourse.plotting) darkened
+# until every text meets WCAG AA (contrast 4.5:1): white on the boxes, on the numeric answer
+# box and on a chosen answer; the feedback's colour on white and on the dark theme's card.
 QUIZ_COLORS = {
     "--jq-multiple-choice-bg": "#1f4e79",
     "--jq-many-choice-bg": "#7a3b00",
     "--jq-numeric-bg": "#1f4e79",
-    "--jq-correct-color": "#009E73",
-    "--jq-incorrect-color": "#D55E00",
+    "--jq-numeric-input-bg": "#1f4e79",
+    "--jq-correct-color": FEEDBACK_COLORS["right"],
+    "--jq-incorrect-color": FEEDBACK_COLORS["wrong"],
 }
+
+# What jupyterquiz leaves out for keyboard and screen-reader users: its numeric box gets its
+# visible label ("Type numeric answer here:") as its name, and the choice that has the
+# keyboard's focus (a visually hidden radio button or check box inside it) is outlined.
+QUIZ_ACCESSIBILITY = """<style>
+.MCButton:focus-within, .Input-text:focus {outline: 3px solid #1f4e79; outline-offset: 2px}
+</style><script>(() => {
+  const name = () => document.querySelectorAll("label.InpLabel:not([for])").forEach((label) => {
+    const box = label.parentElement.querySelector("input.Input-text");
+    if (box) label.htmlFor = box.id;
+  });
+  name();
+  new MutationObserver(name).observe(document.body, {childList: true, subtree: true});
+})();</script>"""
 
 
 QUIZ_MIME = "application/vnd.ilcourse.quiz+json"

@@ -84,6 +84,7 @@ def _parent_child(cycle: list[str]) -> bool:
 LAYERS = (
     (
         "ilcourse._validation",
+        "ilcourse.progress",
         "ilcourse.seeding",
         "ilcourse.policies",
         "ilcourse.data",

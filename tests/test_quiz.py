@@ -3,7 +3,15 @@ import textwrap
 
 import pytest
 
-from ilcourse.quiz import QUIZ_DIR, QuizFormatError, load_quiz, quiz_path, show_quiz, to_jupyterquiz
+from ilcourse.quiz import (
+    QUIZ_DIR,
+    QuizFormatError,
+    load_quiz,
+    quiz_path,
+    show_quiz,
+    to_jupyterquiz,
+    to_print_html,
+)
 
 QUIZ_FILES = sorted(QUIZ_DIR.glob("*.yaml"))
 
@@ -125,6 +133,63 @@ def test_show_quiz_output_is_deterministic_and_self_contained():
     div_id = re.search(r'<div id="(\w+)"', html).group(1)
     assert script.startswith(f"var questions{div_id}=[")  # the questions are embedded, not fetched
     assert "distinguishes imitation learning" in script
+
+
+def test_the_print_version_lists_the_questions_then_the_right_answers(tmp_path):
+    path = write(
+        tmp_path,
+        r"""
+        chapter: 9
+        title: Print <b>me</b>
+        questions:
+          - id: pick
+            type: single
+            question: "Which is $\\gamma^2$ for $\\gamma = 0.9$?"
+            choices:
+              - {text: "$\\frac{81}{100}$", correct: true, feedback: right}
+              - {text: "$0.9 < 1$ & more", correct: false, feedback: wrong}
+            explanation: Square it.
+          - id: both
+            type: multiple
+            question: Which are true?
+            choices:
+              - {text: one, correct: true, feedback: y}
+              - {text: two, correct: false, feedback: n}
+              - {text: three, correct: true, feedback: y}
+          - id: number
+            type: numeric
+            question: How much?
+            answer: 0.81
+            tolerance: 0.005
+            feedback_correct: y
+            feedback_wrong: n
+        """,
+    )
+    printed = to_print_html(load_quiz(path))
+    questions, answers = printed.split("Answers to quiz 9")
+    assert "<b>" not in printed and "Print &lt;b&gt;me&lt;/b&gt;" in questions  # text, not markup
+    assert "[pick] Which is \\(\\gamma^2\\) for \\(\\gamma = 0.9\\)?" in questions
+    assert "$" not in printed  # the math reaches MathJax in the delimiters it typesets
+    for choice in ("\\(\\frac{81}{100}\\)", "\\(0.9 &lt; 1\\) &amp; more", "one", "two", "three"):
+        assert f"<li>{choice}</li>" in questions
+    assert "[pick] <strong>1. \\(\\frac{81}{100}\\)</strong> Square it." in answers
+    assert "[both] <strong>1. one; 3. three</strong>" in answers
+    assert "[number] <strong>0.81 (± 0.005)</strong>" in answers
+    assert "two" not in answers and "&lt; 1" not in answers  # wrong choices are not answers
+    # Shown only in print, where jupyterquiz's widgets are hidden.
+    assert printed.startswith(
+        "<style>.ilcourse-quiz-print{display:none}@media print{div[data-shufflequestions]"
+    )
+
+
+def test_show_quiz_adds_the_print_version():
+    from IPython.core.interactiveshell import InteractiveShell
+    from IPython.utils.capture import capture_output
+
+    InteractiveShell.instance()
+    with capture_output() as cap:
+        show_quiz(1)
+    assert cap.outputs[-1].data["text/html"].endswith(to_print_html(load_quiz(quiz_path(1))))
 
 
 def test_no_answer_position_wins_a_quiz_by_itself():

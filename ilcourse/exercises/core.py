@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from .._validation import check_callable, check_int, check_real
+from ..display import FEEDBACK_COLORS
 from ..registry import Registry
 
 # The random seed of the practice cases that a notebook's check() runs (grading uses others).
@@ -169,7 +170,8 @@ class Report:
         return {"text/plain": str(self), "text/html": self._html()}
 
     def _html(self) -> str:
-        colour = {"passed": "#009E73", "failed": "#D55E00"}.get(self.status, "#666666")
+        tone = {"passed": "right", "failed": "wrong"}.get(self.status, "neutral")
+        colour = FEEDBACK_COLORS[tone]
         head = html.escape(str(self).splitlines()[0])
         rows = "".join(
             f"<tr><td>{'&#10004;' if r.passed else '&#10008;'}</td><td>{html.escape(r.name)}</td>"

@@ -6,6 +6,9 @@ its docstring documents the keys). Notebooks, tests and benchmarks call :func:`r
 instructors call ``python -m ilcourse reproduce NAME``. Experiments too long for a
 notebook (a sweep over many seeds) are run once with ``reproduce NAME --store`` and their
 results kept in ``ilcourse/experiments/results/NAME.json``, which :func:`stored` reads.
+An experiment made of many runs takes a ``progress`` option (False by default, so a notebook
+shows nothing): True shows a bar with one tick per run (:mod:`ilcourse.progress`), as
+``reproduce`` does on a terminal.
 """
 
 from __future__ import annotations

@@ -9,6 +9,7 @@ import numpy as np
 from ..envs.track import TrackEnv, TrackSpec, simulate_track
 from ..experts.track import TrackExpert
 from ..learners import clone_tabular, dagger
+from ..progress import track
 from ..seeding import as_int, spawn
 from ..tasks.road import (
     SUCCESS,
@@ -206,6 +207,7 @@ def dagger_horizon(
     n_iters: int = 20,
     n_seeds: int = 5,
     n_eval: int = 1000,
+    progress: bool = False,
 ) -> dict:
     """How BC's and DAgger's cost gaps grow with the horizon T (log-log slopes about 2 and 1).
 
@@ -216,34 +218,37 @@ def dagger_horizon(
     the expert, mean over ``n_seeds`` datasets) and ``exponents`` ``{"BC": k, "DAgger": k}``,
     the least-squares slopes of log(gap) against log(T), ``learner_rounds``, ``n_demos``,
     ``n_seeds`` and ``states_per_step`` (a round's learner states per step of the horizon).
+    ``progress``: a bar with one tick per run (:func:`~ilcourse.progress.track`).
     """
-    rows = []
-    repetitions = repetition_seeds(seed, n_seeds, 3)
-    for T in horizons:
-        spec = TrackSpec(horizon=T)
-        expert = TrackExpert(spec)
-        gaps = {"BC": [], "DAgger": []}
-        for demo_seed, dagger_seed, eval_seed in repetitions:
-            result = dagger(
-                TrackEnv(spec),
-                expert,
-                n_iters,
-                STATES_PER_STEP * T,
-                learner=road_learner(spec),
-                initial_demos=track_demos(spec, n_demos, seed=demo_seed),
-                seed=dagger_seed,
-            )
-            expert_cost = episode_costs(simulate_track(spec, expert, n_eval, seed=eval_seed))
-            for name, pi in (("BC", result.history[0]["policy"]), ("DAgger", result.policy)):
-                runs = simulate_track(spec, pi, n_eval, seed=eval_seed)
-                gaps[name].append(episode_costs(runs).mean() - expert_cost.mean())
-        rows.append(
-            {
-                "T": T,
-                "BC": round(float(np.mean(gaps["BC"])), 3),
-                "DAgger": round(float(np.mean(gaps["DAgger"])), 3),
-            }
+    specs = {T: TrackSpec(horizon=T) for T in horizons}
+    experts = {T: TrackExpert(spec) for T, spec in specs.items()}
+    gaps = {T: {"BC": [], "DAgger": []} for T in horizons}
+    cells = [(T, seeds) for T in horizons for seeds in repetition_seeds(seed, n_seeds, 3)]
+    for T, (demo_seed, dagger_seed, eval_seed) in track(
+        cells, desc="dagger-horizon", progress=progress
+    ):
+        spec, expert = specs[T], experts[T]
+        result = dagger(
+            TrackEnv(spec),
+            expert,
+            n_iters,
+            STATES_PER_STEP * T,
+            learner=road_learner(spec),
+            initial_demos=track_demos(spec, n_demos, seed=demo_seed),
+            seed=dagger_seed,
         )
+        expert_cost = episode_costs(simulate_track(spec, expert, n_eval, seed=eval_seed))
+        for name, pi in (("BC", result.history[0]["policy"]), ("DAgger", result.policy)):
+            runs = simulate_track(spec, pi, n_eval, seed=eval_seed)
+            gaps[T][name].append(episode_costs(runs).mean() - expert_cost.mean())
+    rows = [
+        {
+            "T": T,
+            "BC": round(float(np.mean(gaps[T]["BC"])), 3),
+            "DAgger": round(float(np.mean(gaps[T]["DAgger"])), 3),
+        }
+        for T in horizons
+    ]
     T = np.log(horizons)
     exponents = {
         name: round(
@@ -270,6 +275,7 @@ def dagger_neural(
     n_rollout_steps: int = 250,
     epochs: int = 100,
     n_eval: int = 300,
+    progress: bool = False,
 ) -> dict:
     """DAgger with a neural learner on the road, from 2 demonstrations (its clone fails from afar).
 
@@ -288,7 +294,8 @@ def dagger_neural(
     ``rounds``
         rows ``round, dataset_size, cost, success``: DAgger's policy after each round (means
         over seeds);
-    ``expert_cost``, ``learner_rounds``, ``states_per_round``, ``n_seeds``.
+    ``expert_cost``, ``learner_rounds``, ``states_per_round``, ``n_seeds``. ``progress``: a bar
+    with one tick per dataset (:func:`~ilcourse.progress.track`).
     """
     from ..learners.neural_bc import fit_neural_bc
     from ..nets import torch_threads
@@ -297,8 +304,11 @@ def dagger_neural(
     expert = TrackExpert(spec)
     per_round, finals = [], {"BC": [], "BC, same labels": [], "DAgger": []}
     labels, expert_costs = {}, []
+    repetitions = repetition_seeds(seed, n_seeds, 4)
     with torch_threads(1):
-        for demo_seed, train_seed, dagger_seed, eval_seed in repetition_seeds(seed, n_seeds, 4):
+        for demo_seed, train_seed, dagger_seed, eval_seed in track(
+            repetitions, desc="dagger-neural", progress=progress
+        ):
             learner = partial(fit_neural_bc, n_actions=3, epochs=epochs, seed=train_seed)
             result = dagger(
                 TrackEnv(spec, start_spread=WIDE),

@@ -8,6 +8,7 @@ from ..envs.track import TrackEnv, simulate_track
 from ..experts.track import TrackExpert
 from ..learners import dagger, expert_probability, smile
 from ..policies import MixturePolicy, Policy
+from ..progress import track
 from ..seeding import as_int, spawn
 from ..tasks.road import SPEC, WIDE, repetition_seeds, road_learner, track_scores
 from . import experiment
@@ -159,6 +160,7 @@ def smile_beta(
     steps: int = 1000,
     n_seeds: int = 5,
     n_eval: int = 300,
+    progress: bool = False,
 ) -> dict:
     """How SMILe's mixing rate β trades safe collection against the quality of the final mixture.
 
@@ -169,27 +171,38 @@ def smile_beta(
     (its probability in the last round, to four significant digits),
     ``worst_collection_cost`` (mean over seeds of the costliest round's mean episode
     cost while collecting: what the learner's mistakes cost during training),
-    ``final_cost`` and ``final_cost_std`` (the final mixture, across seeds).
+    ``final_cost`` and ``final_cost_std`` (the final mixture, across seeds). ``progress``: a
+    bar with one tick per run (:func:`~ilcourse.progress.track`).
     """
+    cells = [(rate, seeds) for rate in mixing_rates for seeds in repetition_seeds(seed, n_seeds)]
+    runs = [
+        _smile_run(rate, *seeds, n_iters, steps, n_eval)
+        for rate, seeds in track(cells, desc="smile-beta", progress=progress)
+    ]
     return {
         "rows": [
-            _mixing_rate_row(rate, seed, n_iters, steps, n_seeds, n_eval) for rate in mixing_rates
+            _mixing_rate_row(rate, runs[i * n_seeds : (i + 1) * n_seeds], n_iters)
+            for i, rate in enumerate(mixing_rates)
         ]
     }
 
 
-def _mixing_rate_row(
-    mixing_rate: float, seed, n_iters: int, steps: int, n_seeds: int, n_eval: int
-) -> dict:
-    """One row of :func:`smile_beta`: ``n_seeds`` SMILe runs at ``mixing_rate``, summarised."""
-    expert = TrackExpert(SPEC)
+def _smile_run(
+    mixing_rate: float, run_seed: int, eval_seed: int, n_iters: int, steps: int, n_eval: int
+) -> tuple[float, float]:
+    """One SMILe run of :func:`smile_beta` (12-bin table, wide start): the final mixture's mean
+    episode cost and the costliest round's while collecting."""
     env = TrackEnv(SPEC, start_spread=WIDE)
-    finals, worst = [], []
-    for run_seed, eval_seed in repetition_seeds(seed, n_seeds):
-        learner = road_learner(SPEC, 12)
-        mix = smile(env, expert, n_iters, mixing_rate, steps, learner=learner, seed=run_seed)
-        finals.append(track_scores(SPEC, mix.policy, WIDE, n_eval, eval_seed)["cost"])
-        worst.append(max(-h["mean_return"] for h in mix.history))
+    learner = road_learner(SPEC, 12)
+    mix = smile(env, TrackExpert(SPEC), n_iters, mixing_rate, steps, learner=learner, seed=run_seed)
+    final = track_scores(SPEC, mix.policy, WIDE, n_eval, eval_seed)["cost"]
+    return final, max(-h["mean_return"] for h in mix.history)
+
+
+def _mixing_rate_row(mixing_rate: float, runs: list[tuple[float, float]], n_iters: int) -> dict:
+    """One row of :func:`smile_beta`: the :func:`_smile_run` results at ``mixing_rate``,
+    summarised."""
+    finals, worst = [final for final, _ in runs], [w for _, w in runs]
     probs = [expert_probability(r, mixing_rate) for r in range(1, n_iters + 1)]
     return {
         "mixing_rate": mixing_rate,
@@ -216,7 +229,11 @@ def smile_book_beta(
     up to and including that round, ``steps`` per round).
     """
     mixing_rate = SPEC.horizon**-3.0
-    row = _mixing_rate_row(mixing_rate, seed, n_iters, steps, n_seeds, n_eval)
+    runs = [
+        _smile_run(mixing_rate, *seeds, n_iters, steps, n_eval)
+        for seeds in repetition_seeds(seed, n_seeds)
+    ]
+    row = _mixing_rate_row(mixing_rate, runs, n_iters)
     probs = [expert_probability(r, mixing_rate) for r in range(1, n_iters + 1)]
     row["expert_share"], row["last_round_expert"] = float(np.mean(probs)), probs[-1]
     rounds_to_half = 1 + int(np.ceil(np.log(0.5) / np.log1p(-mixing_rate)))

@@ -6,6 +6,7 @@ import numpy as np
 
 from ..learners.behavioral_cloning import behavioral_clone_tabular
 from ..learners.max_margin_irl import max_margin, mixture_weights
+from ..progress import track
 from ..seeding import spawn
 from ..tabular import feature_expectations
 from ..tasks.ambiguity import (
@@ -30,6 +31,7 @@ def apprenticeship_gridworld(
     n_trajectories: tuple[int, ...] = N_TRAJECTORIES,
     n_iters: int = 30,
     eps: float = 0.01,
+    progress: bool = False,
 ) -> dict:
     """Abbeel & Ng's experiment at laptop scale: the apprentice's true value against the number
     of expert trajectories.
@@ -46,12 +48,14 @@ def apprenticeship_gridworld(
     ``achievable_distance`` (for that run: the distance from :math:`\\hat\\mu_E` to the nearest
     feature expectations any policy achieves, a floor under every margin), ``n_nonzero``
     (rewarding macrocells per world), ``n_solves`` (MDPs solved by all the max-margin runs).
+    ``progress``: a bar with one tick per task (:func:`~ilcourse.progress.track`).
     """
     scores = {
         m: {"max_margin": [], "bc_cell": [], "bc_macro": [], "mu_error": []} for m in n_trajectories
     }
     random, n_nonzero, history, n_solves = [], [], {}, 0
-    for i, child in enumerate(spawn(seed, n_seeds)):
+    tasks = list(enumerate(spawn(seed, n_seeds)))
+    for i, child in track(tasks, desc="apprenticeship-gridworld", unit="task", progress=progress):
         task = apprenticeship_task(child, max(n_trajectories))
         world, F, w = task.world, task.features, task.weights
         mu_star = feature_expectations(world.mdp, task.expert, F)

@@ -7,6 +7,7 @@ import numpy as np
 
 from ..envs.worlds import heatmap_world
 from ..learners.maxent_irl import maxent_irl
+from ..progress import track
 from ..seeding import generator
 from ..tabular import feature_expectations, policy_evaluation, policy_iteration
 from ..tasks.ambiguity import (
@@ -66,6 +67,7 @@ def maxent_ambiguity(
     tol: float = 1e-2,
     sweep: tuple[float, ...] = (0.1, 0.5, 2.0),
     sweep_iters: int = 300,
+    progress: bool = False,
 ) -> dict:
     """MaxEnt IRL on chapter 4's ambiguity room: one reward, one stochastic policy that matches
     the expert, from any start.
@@ -85,7 +87,8 @@ def maxent_ambiguity(
     ``lr_sweep_left`` (``{lr: [P(left) after sweep_iters - 1 and after sweep_iters steps],
     sorted}``: two different values are a two-cycle between the sides) and ``lr_sweep_lean``
     (``{lr: {k: max |φ - φ mirrored left-right| after k steps}}`` for k = 1 and sweep_iters:
-    how far the weights have left the room's left-right symmetry).
+    how far the weights have left the room's left-right symmetry). ``progress``: two bars, one
+    tick per start and one per learning rate of the sweep (:func:`~ilcourse.progress.track`).
     """
     world = ambiguity_world()
     mdp = world.mdp
@@ -95,7 +98,7 @@ def maxent_ambiguity(
     visited = mu_E > 1e-9
     rng = generator(seed)
     runs, first = [], None
-    for k in range(n_starts):
+    for k in track(range(n_starts), desc="maxent-ambiguity, starts", progress=progress):
         phi0 = None if k == 0 else rng.normal(0.0, 1.0, mdp.n_states)
         res = maxent_irl(
             None, mdp, F, gamma=mdp.gamma, lr=lr, n_iters=5_000, tol=tol, mu_E=mu_E, phi0=phi0
@@ -119,7 +122,7 @@ def maxent_ambiguity(
             }
         )
     lr_sweep, lr_sweep_left, lr_sweep_lean = {}, {}, {}
-    for rate in sweep:
+    for rate in track(sweep, desc="maxent-ambiguity, lr sweep", unit="rate", progress=progress):
         # sweep_iters - 1 steps, then the last step from there: the same iterates as one run
         # of sweep_iters steps, and the policies after each of the last two steps
         before = maxent_irl(

@@ -22,6 +22,7 @@ import numpy as np
 from ..data import Demonstrations, rollout, state_distance, state_distances
 from ..experts.classic_control import SUBSAMPLE, classic_control_expert, subsample
 from ..policies import UniformPolicy
+from ..progress import parallel_runs
 from ..seeding import Seed, as_int, spawn
 from . import experiment
 
@@ -191,24 +192,28 @@ def gail_classic_control(
     n_seeds: int = 5,
     total_steps: int = GAIL_STEPS,
     jobs: int = 1,
+    progress: bool = False,
 ) -> dict:
     """Ho & Ermon's classic-control table: BC and GAIL from 1, 4, 7 and 10 subsampled
     trajectories, 5 seeds each.
 
     Run ``k`` of every cell has the seed ``run_seeds(seed, n_seeds)[k]``. Runs go through
-    ``joblib.Parallel(n_jobs=jobs)``, so a cluster backend can take them. Keys: ``table``
+    ``joblib.Parallel(n_jobs=jobs)``, so a cluster backend can take them; ``progress`` shows a
+    bar with one tick per run (:func:`~ilcourse.progress.parallel_runs`). Keys: ``table``
     (one row per task and number of trajectories: mean and std over seeds of BC's and
     GAIL's returns, the paper's numbers, the expert's and a random policy's returns, mean
     state distances to the expert), ``runs`` (every run's :func:`one_run`, with its
     ``seed`` index ``k``), ``scale`` (per task: the expert's and random's return and the
     random policy's state distance to the expert).
     """
-    from joblib import Parallel, delayed
-
     seeds = run_seeds(seed, n_seeds)
     cells = [(env_id, n, k) for env_id in tasks for n in sizes for k in range(n_seeds)]
-    runs = Parallel(n_jobs=jobs)(
-        delayed(one_run)(env_id, n, seeds[k], total_steps) for env_id, n, k in cells
+    runs = parallel_runs(
+        one_run,
+        [(env_id, n, seeds[k], total_steps) for env_id, n, k in cells],
+        jobs=jobs,
+        desc="gail-classic-control",
+        progress=progress,
     )
     runs = [{**run, "seed": k} for run, (_, _, k) in zip(runs, cells, strict=True)]
     references = {env_id: scale(env_id) for env_id in tasks}
@@ -280,6 +285,7 @@ def gail_control(
     total_steps: int = 40_960,
     setups: tuple[str, ...] = tuple(SETUPS),
     jobs: int = 2,
+    progress: bool = False,
 ) -> dict:
     """The control first: GAIL's reward forms on CartPole with a trained and with a frozen
     (never-trained) discriminator.
@@ -290,14 +296,17 @@ def gail_control(
     discriminator says :math:`D = 1/2` everywhere, so whatever a frozen run learns comes
     from the reward form's built-in bias. Keys: ``rows`` (per set-up: mean and std over
     seeds of the greedy return, and the seeds' returns), ``runs`` (every run's
-    :func:`control_run`, with its ``seed`` index ``k`` and its history).
+    :func:`control_run`, with its ``seed`` index ``k`` and its history). Runs go through
+    ``joblib.Parallel(n_jobs=jobs)``; ``progress`` shows a bar with one tick per run.
     """
-    from joblib import Parallel, delayed
-
     seeds = run_seeds(seed, n_seeds)
     cells = [(setup, k) for setup in setups for k in range(n_seeds)]
-    runs = Parallel(n_jobs=jobs)(
-        delayed(control_run)(setup, seeds[k], total_steps) for setup, k in cells
+    runs = parallel_runs(
+        control_run,
+        [(setup, seeds[k], total_steps) for setup, k in cells],
+        jobs=jobs,
+        desc="gail-control",
+        progress=progress,
     )
     runs = [{**run, "seed": k} for run, (_, k) in zip(runs, cells, strict=True)]
     rows = []

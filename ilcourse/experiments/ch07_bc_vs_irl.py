@@ -16,6 +16,7 @@ from ..envs.worlds import dock_world
 from ..experts import optimal_expert
 from ..learners import clone_tabular
 from ..policies import uniform_policy
+from ..progress import track
 from ..seeding import spawn
 from ..tabular import policy_return, state_distributions, value_iteration
 from ..tasks.dock import (
@@ -131,6 +132,7 @@ def query_sweep(
     n_seeds: int = SWEEP_SEEDS,
     horizons: tuple[int, ...] = HORIZONS,
     budgets: tuple[int, ...] = BUDGETS,
+    progress: bool = False,
 ) -> dict:
     """Simulation 5's data: the cost over T steps against the number of expert labels.
 
@@ -141,7 +143,7 @@ def query_sweep(
     (the runs' indices k), ``expert`` ({T: the expert's cost}), ``cost`` ({T: {learner:
     [per budget: [per run]]}}) and ``seconds`` ({learner: [per budget: median time to learn
     over runs and horizons]}). About 9 minutes on one core; stored (``reproduce query-sweep
-    --store``).
+    --store``). ``progress``: a bar with one tick per run (:func:`~ilcourse.progress.track`).
     """
     world = dock_world()
     expert = optimal_expert(world.mdp).table
@@ -150,12 +152,16 @@ def query_sweep(
         for T in horizons
     }
     times = {name: [[] for _ in budgets] for name in SWEEP_LEARNERS}
-    for T in horizons:
-        for b, budget in enumerate(budgets):
-            for k, run_seed in enumerate(spawn(seed, n_seeds)):
-                for name, (policy, seconds) in learn_on_budget(world, T, budget, run_seed).items():
-                    cost[str(T)][name][b][k] = round(horizon_cost(world.mdp, policy, T), 4)
-                    times[name][b].append(seconds)
+    cells = [
+        (T, b, k, run_seed)
+        for T in horizons
+        for b in range(len(budgets))
+        for k, run_seed in enumerate(spawn(seed, n_seeds))
+    ]
+    for T, b, k, run_seed in track(cells, desc="query-sweep", progress=progress):
+        for name, (policy, seconds) in learn_on_budget(world, T, budgets[b], run_seed).items():
+            cost[str(T)][name][b][k] = round(horizon_cost(world.mdp, policy, T), 4)
+            times[name][b].append(seconds)
     return {
         "horizons": list(horizons),
         "budgets": list(budgets),

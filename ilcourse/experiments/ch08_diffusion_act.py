@@ -14,6 +14,7 @@ from functools import cache, partial
 import numpy as np
 
 from ..experts.obstacle import obstacle_demonstrations
+from ..progress import track
 from ..seeding import Seed, generator
 from ..tasks.obstacle import (
     CHAIN_LEVELS,
@@ -173,35 +174,46 @@ def _diffusion_act_run(seed: int, n_keep: int) -> dict:
 
 
 @experiment("diffusion-act-seeds", chapter=8)
-def diffusion_act_seeds(seed: int = 0, n_seeds: int = 3) -> dict:
+def diffusion_act_seeds(seed: int = 0, n_seeds: int = 3, progress: bool = False) -> dict:
     """The comparison of ``diffusion-act`` repeated for the seeds seed, …, seed + n_seeds − 1
     (stored; about 5 minutes).
 
     Each seed draws its own demonstrations and trains its own learners; the evaluation
     episodes are the same. Returns ``seeds`` (the list of seeds) and ``runs`` ({method: [row
-    per seed]}), rows as in ``diffusion-act`` without paths.
+    per seed]}), rows as in ``diffusion-act`` without paths. ``progress``: a bar with one tick
+    per seed (:func:`~ilcourse.progress.track`).
     """
     seeds = list(range(seed, seed + n_seeds))
-    per_seed = [_without(_compare(s)[0]) for s in seeds]
+    per_seed = [
+        _without(_compare(s)[0])
+        for s in track(seeds, desc="diffusion-act-seeds", unit="seed", progress=progress)
+    ]
     return {"seeds": seeds, "runs": {m: [rows[m] for rows in per_seed] for m in per_seed[0]}}
 
 
 @experiment("chunk-length", chapter=8)
-def chunk_length(seed: int = 0, n_seeds: int = 2, lengths: tuple[int, ...] = CHUNK_LENGTHS) -> dict:
+def chunk_length(
+    seed: int = 0,
+    n_seeds: int = 2,
+    lengths: tuple[int, ...] = CHUNK_LENGTHS,
+    progress: bool = False,
+) -> dict:
     """Prediction horizon H against success and jerk, for Diffusion Policy and MSE BC on chunks
     (stored; about 25 minutes).
 
     Each H executes max(1, H/2) steps per chunk (8 of 16, as in Chi et al.); the random seeds are
     those of ``diffusion-act-seeds``. Returns ``lengths``, ``seeds`` and ``runs`` ({method:
-    {H: [row per seed]}}), rows as in ``diffusion-act`` without paths.
+    {H: [row per seed]}}), rows as in ``diffusion-act`` without paths. ``progress``: a bar with
+    one tick per trained learner (:func:`~ilcourse.progress.track`).
     """
     seeds = list(range(seed, seed + n_seeds))
     runs: dict[str, dict[str, list]] = {"mse-chunks": {}, "diffusion": {}}
+    data = {}  # per seed: its demonstrations and its training seed
     for s in seeds:
         demo_seed, train_seed = run_seeds(s)
-        demos, _ = obstacle_demonstrations(N_DEMOS, seed=demo_seed)
-        for method in runs:
-            for h in lengths:
-                trained = train_learner(method, demos, train_seed, pred_horizon=h)
-                runs[method].setdefault(str(h), []).append(_without({0: _scores(trained)})[0])
+        data[s] = obstacle_demonstrations(N_DEMOS, seed=demo_seed)[0], train_seed
+    cells = [(s, method, h) for s in seeds for method in runs for h in lengths]
+    for s, method, h in track(cells, desc="chunk-length", progress=progress):
+        trained = train_learner(method, *data[s], pred_horizon=h)
+        runs[method].setdefault(str(h), []).append(_without({0: _scores(trained)})[0])
     return {"lengths": list(lengths), "seeds": seeds, "runs": runs}

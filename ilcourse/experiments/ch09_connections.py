@@ -31,6 +31,7 @@ from ..learners.behavioral_cloning import clone_tabular
 from ..learners.maxent_irl import maxent_irl
 from ..learners.preferences import fit_reward_model, label_pairs
 from ..policies import MixturePolicy, as_policy_matrix, uniform_policy
+from ..progress import track
 from ..seeding import generator, spawn
 from ..tabular import occupancy, policy_return, soft_value_iteration, value_iteration
 from ..tabular.lookahead import lookahead_policy
@@ -168,15 +169,24 @@ def normalized_return(world, policy) -> float:
 
 
 @experiment("rlhf-seeds", chapter=9)
-def rlhf_seeds(seed: int = 0, n_seeds: int = 5, penalties: tuple[float, ...] = (L2, 1e-3)) -> dict:
+def rlhf_seeds(
+    seed: int = 0,
+    n_seeds: int = 5,
+    penalties: tuple[float, ...] = (L2, 1e-3),
+    progress: bool = False,
+) -> dict:
     """The pairs sweep of ``rlhf-gridworld`` for seeds ``seed .. seed + n_seeds - 1`` and two
     penalties (about 15 s).
 
     Keys: ``seeds``, ``pair_counts``, ``penalties``, and ``runs[str(l2)]``: one list per seed of
-    the ``runs`` of :func:`rlhf_gridworld` (``theta`` included).
+    the ``runs`` of :func:`rlhf_gridworld` (``theta`` included). ``progress``: a bar with one
+    tick per sweep (:func:`~ilcourse.progress.track`).
     """
     seeds = list(range(seed, seed + n_seeds))
-    runs = {str(l2): [rlhf_gridworld(seed=s, l2=l2)["runs"] for s in seeds] for l2 in penalties}
+    runs: dict[str, list] = {str(l2): [] for l2 in penalties}
+    cells = [(l2, s) for l2 in dict.fromkeys(penalties) for s in seeds]  # each penalty once
+    for l2, s in track(cells, desc="rlhf-seeds", unit="sweep", progress=progress):
+        runs[str(l2)].append(rlhf_gridworld(seed=s, l2=l2)["runs"])
     return {
         "seeds": seeds,
         "pair_counts": list(PAIR_COUNTS),
@@ -228,7 +238,11 @@ def min_depth(curve, depths, level: float = 0.95):
 
 @experiment("lookahead-recovered-reward", chapter=9)
 def lookahead_recovered_reward(
-    seed: int = 0, n_seeds: int = 5, n_demos: int = 50, depths: tuple[int, ...] = DEPTHS
+    seed: int = 0,
+    n_seeds: int = 5,
+    n_demos: int = 50,
+    depths: tuple[int, ...] = DEPTHS,
+    progress: bool = False,
 ) -> dict:
     """A depth-limited online planner on the true reward and on rewards recovered by MaxEnt
     IRL: true return against depth.
@@ -240,7 +254,7 @@ def lookahead_recovered_reward(
     each depth), ``full_plan[reward]`` (per seed, of value iteration on that reward),
     ``min_depth[reward]`` (per seed, the smallest depth reaching 0.95), ``rewards`` (the
     first seed's reward maps, 6 x 6) and ``distance`` (steps from the start to the nearest
-    rewarding cell).
+    rewarding cell). ``progress``: a bar with one tick per seed (:func:`~ilcourse.progress.track`).
     """
     world = heatmap_world()
     seeds = list(range(seed, seed + n_seeds))
@@ -248,7 +262,7 @@ def lookahead_recovered_reward(
     normalized = {n: [] for n in names}
     full = {n: [] for n in names}
     maps = {}
-    for s in seeds:
+    for s in track(seeds, desc="lookahead-recovered-reward", unit="seed", progress=progress):
         demos = heatmap.heatmap_demos(n_demos, s)
         rewards = {"true": world.cell_reward.ravel()} | recovered_rewards(world, demos)
         for name, r in rewards.items():

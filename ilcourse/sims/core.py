@@ -344,7 +344,8 @@ def _control_html(c: Control) -> str:
     return (
         play + f'<label class="ilsim-slider">{html.escape(c.label)} '
         f'<input type="range" data-control="{c.name}" min="0" max="{len(c.values) - 1}" '
-        f'step="1" value="{index}" aria-label="{html.escape(c.label)}"> '
+        f'step="1" value="{index}" aria-label="{html.escape(c.label)}" '
+        f'aria-valuetext="{html.escape(str(c.default))}"> '
         f'<output class="ilsim-value">{html.escape(str(c.default))}</output></label>'
     )
 
@@ -362,7 +363,7 @@ margin-bottom: 0.4em; }}
 {controls}
 </div>
 <img class="ilsim-frame" src="{src}" alt="{alt}">
-<div class="ilsim-summary">{summary}</div>
+<div class="ilsim-summary" aria-live="polite">{summary}</div>
 <script type="application/json" class="ilsim-data">{data}</script>
 <script>{script}</script>
 </div>"""
@@ -411,7 +412,9 @@ PLAY_SCRIPT  data.controls.forEach(function (c) {
     } else {
       el.addEventListener("input", function () {
         index[c.name] = Number(el.value);
-        el.parentNode.querySelector(".ilsim-value").textContent = String(c.values[index[c.name]]);
+        var shown = String(c.values[index[c.name]]);
+        el.parentNode.querySelector(".ilsim-value").textContent = shown;
+        el.setAttribute("aria-valuetext", shown);  // read out the value, not its index
         redraw();
       });
     }

@@ -28,6 +28,7 @@ from ..learners.action_chunks import (
     fit_chunk_regressor,
     side_taken,
 )
+from ..progress import track
 from ..seeding import Seed, spawn
 
 SPEC = ObstacleSpec()
@@ -124,12 +125,14 @@ def time_per_chunk(
     samplers: dict[str, Callable[[], object]],
     repeats: int = TIMING_REPEATS,
     threads: int = TIMING_THREADS,
+    progress: bool = False,
 ) -> dict:
     """Median wall-clock milliseconds of one call of each sampler (one chunk, one observation).
 
     Every sampler is called once to warm up, then ``repeats`` times round-robin, so that a
     change of load on the machine falls on all of them alike; torch runs with ``threads``
-    threads. Returns ``ms`` ({name: median}), ``repeats`` and ``threads``.
+    threads. Returns ``ms`` ({name: median}), ``repeats`` and ``threads``. ``progress``: a bar
+    with one tick per round (:func:`~ilcourse.progress.track`).
     """
     from ..nets import torch_threads
 
@@ -137,7 +140,7 @@ def time_per_chunk(
     with torch_threads(threads):
         for f in samplers.values():
             f()
-        for _ in range(repeats):
+        for _ in track(range(repeats), desc="timing", unit="round", progress=progress):
             for name, f in samplers.items():
                 t0 = time.perf_counter()
                 f()

@@ -8,27 +8,16 @@ tests also prove that the book works offline.
 
 from __future__ import annotations
 
-import functools
-import http.server
 import os
-import shutil
-import threading
 from pathlib import Path
 
 import pytest
 
+from tools.chromium import CHROMIUM_ARGS, block_the_network, find_chromium, serve
+
 ROOT = Path(__file__).resolve().parents[2]
 BUILD = ROOT / "_build" / "html"
 SCREENSHOTS = ROOT / "_build" / "screenshots"
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--disable-quic",
-]
 
 
 def _missing(reason: str):
@@ -45,7 +34,7 @@ def _missing(reason: str):
 
 @pytest.fixture(scope="session")
 def chromium_path() -> str:
-    path = shutil.which("chromium") or shutil.which("chromium-browser")
+    path = find_chromium()
     if path is None:
         _missing("no Chromium found")
     return path
@@ -68,17 +57,8 @@ def book_url():
     """Serve ``_build/html`` on a free localhost port for the session."""
     if not (BUILD / "index.html").is_file():
         pytest.fail("the book is not built: run `make book` (make test builds it before the tests)")
-    handler = functools.partial(_QuietHandler, directory=str(BUILD))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{server.server_address[1]}/"
-    server.shutdown()
-
-
-class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args) -> None:
-        pass
+    with serve(BUILD) as url:
+        yield url
 
 
 @pytest.fixture
@@ -89,14 +69,7 @@ def offline_page(browser):
     page = context.new_page()
     page.errors, page.blocked = [], []
 
-    def route(r):
-        if r.request.url.startswith(("http://127.0.0.1", "data:", "blob:")):
-            r.continue_()
-        else:
-            page.blocked.append(r.request.url)
-            r.abort()
-
-    context.route("**/*", route)
+    block_the_network(context, page.blocked)
     page.on(
         "console", lambda m: page.errors.append(f"console: {m.text}") if m.type == "error" else None
     )

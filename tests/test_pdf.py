@@ -1,0 +1,216 @@
+"""The book as one PDF (``make pdf``), built here in a temporary folder and read back with
+poppler's tools: its length, the chapters in order, rendered math, the quizzes with their
+answers, and the figures.
+
+The single-page build and its printing take under a minute, so the test builds its own PDF
+from the notebooks' stored outputs (as ``make pdf`` does) rather than reading
+``_build/pdf/``. Without Chromium, Playwright or poppler-utils it skips with a message,
+except under ``CI=true``, where it fails (``tools/ensure_tools.sh`` installs them).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from PIL import Image
+
+from ilcourse.quiz import QUIZ_DIR, load_quiz
+from tests.browser.conftest import _missing
+from tools.build_pdf import print_pdf
+from tools.chromium import find_chromium
+
+ROOT = Path(__file__).resolve().parents[1]
+POPPLER = ("pdfinfo", "pdftotext", "pdftoppm", "pdfimages")
+
+
+def toc_files() -> list[Path]:
+    """The book's pages in the order of ``_toc.yml``."""
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    names = [toc["root"]] + [entry["file"] for entry in toc.get("chapters", [])]
+    return [next(ROOT.glob(f"{name}.*")) for name in names]
+
+
+def markdown_sources(path: Path) -> list[str]:
+    if path.suffix == ".md":
+        return [path.read_text()]
+    cells = json.loads(path.read_text())["cells"]
+    return ["".join(c["source"]) for c in cells if c["cell_type"] == "markdown"]
+
+
+def code_text() -> str:
+    """Every code cell's source and text output: code may show TeX as it is."""
+    parts = []
+    for path in ROOT.glob("chapters/*.ipynb"):
+        for cell in json.loads(path.read_text())["cells"]:
+            if cell["cell_type"] == "code":
+                parts.append("".join(cell["source"]))
+                parts += [json.dumps(out) for out in cell.get("outputs", [])]
+    return "\n".join(parts)
+
+
+def title(path: Path) -> str:
+    first = next(s for s in markdown_sources(path) if s.lstrip().startswith("# "))
+    return first.lstrip()[2:].splitlines()[0].strip()
+
+
+CODE = re.compile(r"```.*?```|`[^`\n]*`", re.DOTALL)
+MATH = re.compile(r"\$\$(.+?)\$\$|\$([^$\n]+?)\$", re.DOTALL)
+
+
+def tex_expressions() -> set[str]:
+    """The TeX of the book's ``$...$`` and ``$$...$$`` math (the expressions with a command,
+    a sub- or a superscript), from its Markdown and its quiz files, as the reader would see
+    it if MathJax had not typeset it."""
+    texts = [s for path in toc_files() for s in markdown_sources(path)]
+    texts += [
+        text
+        for path in sorted(QUIZ_DIR.glob("*.yaml"))
+        for q in load_quiz(path).questions
+        for text in (q.question, q.explanation, *(c.text for c in q.choices))
+    ]
+    found = set()
+    for text in texts:
+        for m in MATH.finditer(CODE.sub("", text)):
+            tex = " ".join((m.group(1) or m.group(2)).split())
+            if re.search(r"[\\^_]", tex):
+                found.add(tex)
+    return found
+
+
+def normalised(text: str) -> str:
+    return " ".join(text.split())
+
+
+def lead(text: str) -> str:
+    """The first words of ``text``, up to its first math (which MathJax rewrites)."""
+    return normalised(re.split(r"\$", text)[0])[:40].strip()
+
+
+def run(*args) -> str:
+    return subprocess.run(args, check=True, capture_output=True, text=True).stdout
+
+
+@pytest.fixture(scope="module")
+def book_pdf(tmp_path_factory) -> Path:
+    for tool in POPPLER:
+        if shutil.which(tool) is None:
+            _missing(f"{tool} not found (Debian's poppler-utils)")
+    if find_chromium() is None:
+        _missing("no Chromium found")
+    if importlib.util.find_spec("playwright") is None:
+        _missing("playwright is not installed")
+    out = tmp_path_factory.mktemp("pdf")
+    jupyter_book = Path(sys.executable).with_name("jupyter-book")
+    subprocess.run(
+        [jupyter_book, "build", ROOT, "--builder", "singlehtml", "--path-output", out, "--quiet"],
+        check=True,
+        capture_output=True,
+    )
+    pdf = out / "ilcourse.pdf"
+    blocked = print_pdf(out / "_build" / "singlehtml", pdf)
+    assert blocked == [], f"the page tried to reach the network: {blocked}"
+    return pdf
+
+
+@pytest.fixture(scope="module")
+def pdf_pages(book_pdf) -> list[str]:
+    return [normalised(page) for page in run("pdftotext", book_pdf, "-").split("\f")]
+
+
+@pytest.fixture(scope="module")
+def pdf_text(pdf_pages) -> str:
+    return " ".join(pdf_pages)
+
+
+def chapter_texts(pages: list[str]) -> list[str]:
+    """The text of each page of the book (as ``toc_files``), from the PDF page its title opens
+    to the next one's; fails unless each starts a PDF page of its own, in order."""
+    starts, page = [], 0
+    for path in toc_files():
+        heading = normalised(title(path))
+        page = next((i for i in range(page, len(pages)) if pages[i].startswith(heading)), None)
+        assert page is not None, f"{path.name}: no PDF page starts with {heading!r} (in order)"
+        starts.append(page)
+    ends = starts[1:] + [len(pages)]
+    return [" ".join(pages[a:b]) for a, b in zip(starts, ends, strict=True)]
+
+
+def test_the_pdf_has_a_sensible_number_of_pages(pdf_pages):
+    n = len(toc_files())
+    assert 5 * n <= len(pdf_pages) <= 40 * n, f"{len(pdf_pages)} pages for {n} pages of the book"
+
+
+def test_every_chapter_starts_a_page_in_order(pdf_pages):
+    assert len(chapter_texts(pdf_pages)) == len(toc_files())
+
+
+def test_math_is_typeset_not_left_as_tex(pdf_text):
+    code = normalised(code_text())
+    checked = [tex for tex in tex_expressions() if f"${tex}$" not in code]
+    assert len(checked) > 100, "too few math expressions found in the book's sources"
+    raw = [
+        tex
+        for tex in checked
+        if any(form in pdf_text for form in (f"${tex}$", f"\\({tex}\\)", f"$${tex}$$"))
+    ]
+    assert raw == [], f"TeX left as text (MathJax did not typeset it): {raw[:5]}"
+
+
+@pytest.mark.parametrize("path", sorted(QUIZ_DIR.glob("*.yaml")), ids=lambda p: p.name)
+def test_each_quiz_prints_its_questions_then_its_answers_at_the_end_of_its_chapter(pdf_pages, path):
+    quiz = load_quiz(path)
+    chapter = toc_files().index(ROOT / "chapters" / f"{path.stem}.ipynb")
+    text = chapter_texts(pdf_pages)[chapter]
+    heading = f"Answers to quiz {quiz.chapter}"
+    answers_at = text.find(heading)
+    assert answers_at >= 0, f"no {heading!r} in chapter {quiz.chapter}"
+    for q in quiz.questions:
+        asked = text.find(f"[{q.id}] {lead(q.question)}", 0, answers_at)
+        assert asked >= 0, f"quiz {quiz.chapter}: question {q.id!r} not printed before the answers"
+        answer = text.find(f"[{q.id}]", answers_at)
+        assert answer >= 0, f"quiz {quiz.chapter}: no answer to {q.id!r}"
+        rights = (
+            [f"{q.answer:g}"]
+            if q.type == "numeric"
+            else [f"{n}. {lead(c.text)}" for n, c in enumerate(q.choices, start=1) if c.correct]
+        )
+        for right in rights:
+            assert text.find(right, answer) >= 0, f"{q.id}: right answer {right!r} missing"
+
+
+def test_figures_are_in_the_pdf(book_pdf, pdf_pages, tmp_path):
+    html = (book_pdf.parent / "_build" / "singlehtml" / "intro.html").read_text()
+    listing = [line.split() for line in run("pdfimages", "-list", book_pdf).splitlines()[2:]]
+    on_page = {int(row[0]) for row in listing if row[2] == "image"}
+    images = sum(row[2] == "image" for row in listing)
+    assert images >= html.count("<img"), f"{images} images in the PDF for {html.count('<img')}"
+    captions = [i for i, text in enumerate(pdf_pages, 1) if re.search(r"Figure \d+\.\d+\.", text)]
+    assert len(captions) >= len(toc_files()) - 2, "too few figure captions in the PDF"
+    alone = [page for page in captions if not {page - 1, page} & on_page]
+    assert alone == [], f"pages with a figure caption but no image on it or before it: {alone}"
+    # Drawn by poppler, the first of those pages is an A4 page with ink on it.
+    run(
+        "pdftoppm",
+        "-r",
+        "40",
+        "-png",
+        "-f",
+        str(captions[0]),
+        "-l",
+        str(captions[0]),
+        book_pdf,
+        tmp_path / "p",
+    )
+    (png,) = tmp_path.glob("p*.png")
+    grey = np.asarray(Image.open(png).convert("L"), dtype=float)
+    assert grey.shape == pytest.approx((468, 331), abs=2)  # A4 at 40 dpi
+    assert (grey < 200).mean() > 0.02, f"page {captions[0]} is blank"
