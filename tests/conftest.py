@@ -1,10 +1,20 @@
-"""Shared fixtures: small MDPs with known structure."""
+"""Shared fixtures: small MDPs with known structure; the rule for tests whose tool is missing."""
+
+import os
 
 import numpy as np
 import pytest
 import scipy.sparse as sp
 
 from ilcourse import TabularMDP
+
+
+def missing(reason: str, needs: str):
+    """Skip the test because ``reason`` (a tool is missing), saying what ``needs`` it and how
+    to install it; under ``CI=true`` fail instead, since CI must run every test."""
+    if os.environ.get("CI") == "true":
+        pytest.fail(f"{reason} (CI=true: {needs})")
+    pytest.skip(f"{reason}; {needs}")
 
 
 def random_mdp(

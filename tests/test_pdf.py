@@ -24,12 +24,19 @@ import yaml
 from PIL import Image
 
 from ilcourse.quiz import QUIZ_DIR, load_quiz
-from tests.browser.conftest import _missing
-from tools.build_pdf import print_pdf
+from tests.conftest import missing
+from tools.build_pdf import main_page, print_pdf
 from tools.chromium import find_chromium
 
 ROOT = Path(__file__).resolve().parents[1]
 POPPLER = ("pdfinfo", "pdftotext", "pdftoppm", "pdfimages")
+
+
+def _missing(reason: str):
+    missing(
+        reason,
+        "the PDF test needs it: tools/ensure_tools.sh (as root) installs chromium, poppler-utils",
+    )
 
 
 def toc_files() -> list[Path]:
@@ -67,9 +74,8 @@ MATH = re.compile(r"\$\$(.+?)\$\$|\$([^$\n]+?)\$", re.DOTALL)
 
 
 def tex_expressions() -> set[str]:
-    """The TeX of the book's ``$...$`` and ``$$...$$`` math (the expressions with a command,
-    a sub- or a superscript), from its Markdown and its quiz files, as the reader would see
-    it if MathJax had not typeset it."""
+    """The TeX of the book's ``$...$`` and ``$$...$$`` math, from its Markdown and its quiz
+    files, as the reader would see it if MathJax had not typeset it."""
     texts = [s for path in toc_files() for s in markdown_sources(path)]
     texts += [
         text
@@ -80,9 +86,7 @@ def tex_expressions() -> set[str]:
     found = set()
     for text in texts:
         for m in MATH.finditer(CODE.sub("", text)):
-            tex = " ".join((m.group(1) or m.group(2)).split())
-            if re.search(r"[\\^_]", tex):
-                found.add(tex)
+            found.add(" ".join((m.group(1) or m.group(2)).split()))
     return found
 
 
@@ -93,6 +97,13 @@ def normalised(text: str) -> str:
 def lead(text: str) -> str:
     """The first words of ``text``, up to its first math (which MathJax rewrites)."""
     return normalised(re.split(r"\$", text)[0])[:40].strip()
+
+
+def words(text: str) -> str:
+    """For a text that starts with math: its words after its last math (what survives
+    typesetting), or "" if it has none."""
+    after = normalised(re.split(r"\$", text)[-1])[:40].strip()
+    return after if re.search(r"\w{3}", after) else ""
 
 
 def run(*args) -> str:
@@ -123,7 +134,9 @@ def book_pdf(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def pdf_pages(book_pdf) -> list[str]:
-    return [normalised(page) for page in run("pdftotext", book_pdf, "-").split("\f")]
+    # (pdftotext ends every page with a form feed, the last one included)
+    pages = run("pdftotext", book_pdf, "-").split("\f")[:-1]
+    return [normalised(page) for page in pages]
 
 
 @pytest.fixture(scope="module")
@@ -144,9 +157,11 @@ def chapter_texts(pages: list[str]) -> list[str]:
     return [" ".join(pages[a:b]) for a, b in zip(starts, ends, strict=True)]
 
 
-def test_the_pdf_has_a_sensible_number_of_pages(pdf_pages):
+def test_the_pdf_has_a_sensible_number_of_pages(book_pdf, pdf_pages):
     n = len(toc_files())
-    assert 5 * n <= len(pdf_pages) <= 40 * n, f"{len(pdf_pages)} pages for {n} pages of the book"
+    pages = int(re.search(r"^Pages:\s+(\d+)$", run("pdfinfo", book_pdf), re.M).group(1))
+    assert pages == len(pdf_pages), "pdfinfo and pdftotext disagree on the page count"
+    assert 5 * n <= pages <= 40 * n, f"{pages} pages for {n} pages of the book"
 
 
 def test_every_chapter_starts_a_page_in_order(pdf_pages):
@@ -160,7 +175,9 @@ def test_math_is_typeset_not_left_as_tex(pdf_text):
     raw = [
         tex
         for tex in checked
-        if any(form in pdf_text for form in (f"${tex}$", f"\\({tex}\\)", f"$${tex}$$"))
+        if any(
+            form in pdf_text for form in (f"${tex}$", f"\\({tex}\\)", f"$${tex}$$", f"\\[{tex}\\]")
+        )
     ]
     assert raw == [], f"TeX left as text (MathJax did not typeset it): {raw[:5]}"
 
@@ -173,22 +190,32 @@ def test_each_quiz_prints_its_questions_then_its_answers_at_the_end_of_its_chapt
     heading = f"Answers to quiz {quiz.chapter}"
     answers_at = text.find(heading)
     assert answers_at >= 0, f"no {heading!r} in chapter {quiz.chapter}"
+    assert text.rfind("References") < answers_at, "the answers come before the chapter's end"
+    starts = []
     for q in quiz.questions:
         asked = text.find(f"[{q.id}] {lead(q.question)}", 0, answers_at)
         assert asked >= 0, f"quiz {quiz.chapter}: question {q.id!r} not printed before the answers"
-        answer = text.find(f"[{q.id}]", answers_at)
-        assert answer >= 0, f"quiz {quiz.chapter}: no answer to {q.id!r}"
+        starts.append(text.find(f"[{q.id}]", starts[-1] if starts else answers_at))
+        assert starts[-1] >= 0, f"quiz {quiz.chapter}: no answer to {q.id!r} (in order)"
+    for q, start, end in zip(quiz.questions, starts, starts[1:] + [len(text)], strict=True):
         rights = (
             [f"{q.answer:g}"]
             if q.type == "numeric"
-            else [f"{n}. {lead(c.text)}" for n, c in enumerate(q.choices, start=1) if c.correct]
+            else [
+                f"{n}. {lead(c.text)}"
+                if re.search(r"\w{3}", lead(c.text))
+                else (words(c.text) or f"{n}. ")
+                for n, c in enumerate(q.choices, start=1)
+                if c.correct
+            ]
         )
         for right in rights:
-            assert text.find(right, answer) >= 0, f"{q.id}: right answer {right!r} missing"
+            assert text.find(right, start, end) >= 0, f"{q.id}: right answer {right!r} missing"
 
 
 def test_figures_are_in_the_pdf(book_pdf, pdf_pages, tmp_path):
-    html = (book_pdf.parent / "_build" / "singlehtml" / "intro.html").read_text()
+    single = book_pdf.parent / "_build" / "singlehtml"
+    html = (single / main_page(single)).read_text()
     listing = [line.split() for line in run("pdfimages", "-list", book_pdf).splitlines()[2:]]
     on_page = {int(row[0]) for row in listing if row[2] == "image"}
     images = sum(row[2] == "image" for row in listing)
@@ -214,3 +241,32 @@ def test_figures_are_in_the_pdf(book_pdf, pdf_pages, tmp_path):
     grey = np.asarray(Image.open(png).convert("L"), dtype=float)
     assert grey.shape == pytest.approx((468, 331), abs=2)  # A4 at 40 dpi
     assert (grey < 200).mean() > 0.02, f"page {captions[0]} is blank"
+
+
+# Folders of the checkout that a book build does not read (environments, builds, caches).
+NOT_BOOK = shutil.ignore_patterns(".git", ".venv", ".lockenv", "_build", ".*-env", "__pycache__")
+
+
+def test_the_landing_page_links_the_pdf_only_when_it_is_built(book_pdf, tmp_path):
+    """The HTML build of a copy of the book, with the PDF where ``make pdf`` writes it and then
+    without it (an incremental build): the link and the copied file come and go with it."""
+    source, out = tmp_path / "book", tmp_path / "out"
+    shutil.copytree(ROOT, source, ignore=NOT_BOOK)
+    pdf = source / "_build" / "pdf" / "ilcourse.pdf"
+    pdf.parent.mkdir(parents=True)
+    shutil.copy2(book_pdf, pdf)
+    jupyter_book = Path(sys.executable).with_name("jupyter-book")
+    build = [jupyter_book, "build", source, "--path-output", out, "--quiet"]
+    site = out / "_build" / "html"
+    link = 'href="ilcourse.pdf"'
+
+    subprocess.run(build, check=True, capture_output=True)
+    assert link in (site / "intro.html").read_text()
+    assert (site / "ilcourse.pdf").read_bytes() == book_pdf.read_bytes()
+    assert not any(link in p.read_text() for p in site.glob("chapters/*.html"))
+
+    pdf.unlink()
+    (site / "ilcourse.pdf").unlink()
+    subprocess.run(build, check=True, capture_output=True)
+    assert link not in (site / "intro.html").read_text()
+    assert not (site / "ilcourse.pdf").exists()

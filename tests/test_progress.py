@@ -148,3 +148,26 @@ def test_grade_ticks_once_per_submission_and_prints_the_same_table(jobs, monkeyp
     assert without.err == ""
     grades = grade_class(paths, 5, jobs=jobs)
     assert [g.notebook for g in grades] == paths and capsys.readouterr() == ("", "")
+
+
+def test_no_stored_notebook_output_holds_a_progress_bar():
+    """The chapters call the same experiments with the silent default: no tqdm text (its
+    ``it/s]`` rate, its carriage-return redraws) and no progress widget in any stored output."""
+    import json
+    from pathlib import Path
+
+    traces = ("it/s]", "s/it]", "run/s]", "FloatProgressModel", "tqdm")
+    found = []
+    for path in sorted((Path(__file__).resolve().parents[1] / "chapters").glob("*.ipynb")):
+        notebook = json.loads(path.read_text())
+        widgets = json.dumps(notebook.get("metadata", {}).get("widgets", {}))
+        found += [f"{path.name}: widget state" for t in traces if t in widgets]
+        for i, cell in enumerate(notebook["cells"]):
+            for out in cell.get("outputs", []):
+                text = json.dumps(out)
+                if "show_source" in "".join(cell.get("source", [])):
+                    continue
+                found += [f"{path.name} cell {i}: {t!r}" for t in traces if t in text]
+                if out.get("output_type") == "stream" and "\r" in "".join(out.get("text", [])):
+                    found.append(f"{path.name} cell {i}: a carriage return in {out['name']}")
+    assert found == []

@@ -23,6 +23,7 @@ from pathlib import Path
 import pytest
 
 from ilcourse.quiz import QUIZ_DIR, load_quiz, quiz_path
+from tests.conftest import missing
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "ilcourse"
@@ -39,9 +40,7 @@ INSTALL_TIMEOUT = 1800  # a cold pip cache downloads the whole environment
 
 
 def _missing(reason: str):
-    if os.environ.get("CI") == "true":
-        pytest.fail(f"{reason} (CI=true: the wheel test must run)")
-    pytest.skip(f"{reason}; the wheel test needs the package index")
+    missing(reason, "the wheel test needs the package index")
 
 
 def _run(args: list, cwd: Path, timeout: float = 600) -> subprocess.CompletedProcess:
@@ -166,3 +165,15 @@ def test_the_neural_extra_runs_dagger_with_a_network(venv):
         assert 0 <= row["success"] <= 1 and row["cost"] > 0, row
     assert final["DAgger"]["labels"] == final["BC, same labels"]["labels"] > final["BC"]["labels"]
     assert final["DAgger"]["success"] > 0.9 and final["BC"]["success"] < 0.5, final
+
+
+def test_the_neural_extra_runs_sweeps_in_parallel_with_joblib(venv):
+    """joblib (the ``neural`` extra's other half) spreads a sweep's runs over two worker
+    processes and gives the results back in order."""
+    code = (
+        "import operator\n"
+        "from ilcourse.progress import parallel_runs\n"
+        "print(parallel_runs(operator.mul, [(2, 3), (4, 5), (6, 7)], jobs=2, desc='runs'))\n"
+    )
+    out = _run([venv, "-c", code], cwd=venv.parents[2] / "elsewhere").stdout
+    assert out.strip().splitlines()[-1] == "[6, 20, 42]"

@@ -28,7 +28,7 @@ FOOTER = (
 VIEWPORT = {"width": 680, "height": 960}
 # Resolves once every image has loaded (or failed), MathJax has typeset the page and the fonts
 # are in; then shrinks each displayed formula wider than the text to fit (paper cannot scroll)
-# and moves each quiz's answers to the end of its chapter.
+# and moves each quiz's answers to the end of its chapter. Returns what went wrong, or ''.
 READY = """async () => {
   document.querySelectorAll('img[loading="lazy"]').forEach(img => { img.loading = 'eager'; });
   await Promise.all([...document.images].filter(img => !img.complete).map(img =>
@@ -36,7 +36,8 @@ READY = """async () => {
       img.addEventListener('load', done);
       img.addEventListener('error', done);
     })));
-  if (window.MathJax && MathJax.startup) { await MathJax.startup.promise; }
+  if (!(window.MathJax && MathJax.startup)) { return 'MathJax did not load'; }
+  await MathJax.startup.promise;
   await document.fonts.ready;
   for (const math of document.querySelectorAll('mjx-container[display="true"]')) {
     const fit = math.clientWidth / math.scrollWidth;
@@ -45,8 +46,10 @@ READY = """async () => {
   }
   for (const answers of document.querySelectorAll('.ilcourse-quiz-answers')) {
     const chapter = answers.closest('span[id^="document-"] + section');
-    if (chapter) { chapter.append(answers); }
+    if (!chapter) { return 'a quiz outside every chapter'; }
+    chapter.append(answers);
   }
+  return '';
 }"""
 
 
@@ -60,7 +63,8 @@ def main_page(html_dir: Path) -> str:
     Raises
     ------
     PdfBuildError
-        If ``html_dir`` has no ``index.html``.
+        If ``html_dir`` has no ``index.html``, or its page holds no chapters (it is not a
+        single-page build).
     """
     index = html_dir / "index.html"
     if not index.is_file():
@@ -69,7 +73,13 @@ def main_page(html_dir: Path) -> str:
             "build it first: jupyter-book build . --builder singlehtml"
         )
     redirect = re.search(r'http-equiv="Refresh" content="0; url=([^"]+)"', index.read_text())
-    return redirect.group(1) if redirect else "index.html"
+    page = redirect.group(1) if redirect else "index.html"
+    if 'id="document-' not in (html_dir / page).read_text():
+        raise PdfBuildError(
+            f"html_dir: {html_dir / page} is not a single-page build (no chapters in it); "
+            "build it with: jupyter-book build . --builder singlehtml"
+        )
+    return page
 
 
 def print_pdf(html_dir: str | Path = HTML_DIR, pdf_path: str | Path = PDF_PATH) -> list[str]:
@@ -79,8 +89,9 @@ def print_pdf(html_dir: str | Path = HTML_DIR, pdf_path: str | Path = PDF_PATH) 
     Raises
     ------
     PdfBuildError
-        If Playwright or the system's Chromium is missing, or ``html_dir`` is not a
-        single-page build.
+        If Playwright or the system's Chromium is missing, ``html_dir`` is not a single-page
+        build, MathJax did not load (offline math needs tools/fetch_assets.sh) or a quiz's
+        answers cannot be moved to the end of its chapter.
     """
     html_dir, pdf_path = Path(html_dir), Path(pdf_path)
     page_name = main_page(html_dir)
@@ -105,7 +116,9 @@ def print_pdf(html_dir: str | Path = HTML_DIR, pdf_path: str | Path = PDF_PATH) 
             page = context.new_page()
             page.emulate_media(media="print")
             page.goto(url + page_name, wait_until="networkidle", timeout=180_000)
-            page.evaluate(READY)
+            problem = page.evaluate(READY)
+            if problem:
+                raise PdfBuildError(f"{url + page_name}: {problem}")
             page.pdf(
                 path=str(pdf_path),
                 format="A4",
@@ -132,6 +145,12 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     for request in blocked:
         print(f"build_pdf: blocked a request to {request}", file=sys.stderr)
+    if blocked:
+        print(
+            "build_pdf: the page needs the network; the PDF may miss what it asked for",
+            file=sys.stderr,
+        )
+        return 1
     print(f"PDF: {args.pdf_path.resolve()}")
     return 0
 

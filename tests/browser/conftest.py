@@ -8,11 +8,11 @@ tests also prove that the book works offline.
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
 
+from tests.conftest import missing
 from tools.chromium import CHROMIUM_ARGS, block_the_network, find_chromium, serve
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -21,15 +21,7 @@ SCREENSHOTS = ROOT / "_build" / "screenshots"
 
 
 def _missing(reason: str):
-    if os.environ.get("CI") == "true":
-        pytest.fail(
-            f"{reason} (CI=true: the browser tests must run; "
-            "tools/ensure_tools.sh installs Chromium)"
-        )
-    pytest.skip(
-        f"{reason}; run tools/ensure_tools.sh (as root) "
-        "or install chromium to run the browser tests"
-    )
+    missing(reason, "the browser tests need it: tools/ensure_tools.sh (as root) installs Chromium")
 
 
 @pytest.fixture(scope="session")

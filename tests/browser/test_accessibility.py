@@ -84,7 +84,9 @@ def test_the_theme_switch_cycles_light_dark_and_auto(offline_page, book_url):
         if mode != "auto":
             assert theme == mode, seen
     page.emulate_media(color_scheme="dark")
-    while page.evaluate("document.documentElement.dataset.mode") != "auto":
+    for _ in range(3):  # the switch cycles through three modes
+        if page.evaluate("document.documentElement.dataset.mode") == "auto":
+            break
         page.locator(".theme-switch-button").first.click()
     assert page.evaluate("document.documentElement.dataset.theme") == "dark"
     page.emulate_media(color_scheme="light")
