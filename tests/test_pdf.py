@@ -25,7 +25,7 @@ from PIL import Image
 
 from ilcourse.quiz import QUIZ_DIR, load_quiz
 from tests.conftest import missing
-from tools.build_pdf import main_page, print_pdf
+from tools.build_pdf import main_page
 from tools.chromium import find_chromium
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -127,8 +127,15 @@ def book_pdf(tmp_path_factory) -> Path:
         capture_output=True,
     )
     pdf = out / "ilcourse.pdf"
-    blocked = print_pdf(out / "_build" / "singlehtml", pdf)
-    assert blocked == [], f"the page tried to reach the network: {blocked}"
+    # As make pdf runs it, in a process of its own: Playwright's sync API refuses to run where
+    # an event loop is running, as the browser tests' session keeps one in this process.
+    printing = subprocess.run(
+        [sys.executable, "-m", "tools.build_pdf", out / "_build" / "singlehtml", pdf],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert printing.returncode == 0, f"tools.build_pdf failed:\n{printing.stderr}"
     return pdf
 
 
